@@ -1,4 +1,6 @@
-//! SBT benchmarks: assembly of Q and its LU factorisation at N = 250, 500, 1000, 2000 segments.
+//! SBT benchmarks at N = 250, 500, 1000, 2000 segments: the dense path (assembly of Q, its LU
+//! factorisation, six solves) and the structured path (2N - 1 Toeplitz blocks, FFT-GMRES), each
+//! from the problem to the 6 x 6 resistance matrix.
 //!
 //! Geometry: the close coil of Fig. 6 (R = 0.6 um, P = 0.5 um, 11.5 turns) with a = 5 nm, so
 //! that N = 2000 (h = 4.4 a) lies inside the stable range. Short measurement times: the whole
@@ -23,6 +25,23 @@ fn problem(n: usize) -> SbtProblem {
 }
 
 fn benches(c: &mut Criterion) {
+    let mut g = c.benchmark_group("sbt_structured_resistance");
+    g.sample_size(10).warm_up_time(Duration::from_millis(300));
+    for n in SIZES {
+        let p = problem(n);
+        g.measurement_time(Duration::from_secs(2));
+        g.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
+            b.iter(|| {
+                let s = SbtSolver::structured(p).expect("screw-symmetric helix");
+                black_box(s.resistance_matrix([0.0; 3]).expect("finite"))
+            })
+        });
+    }
+    g.finish();
+    if std::env::var_os("FLEXHELIX_BENCH_STRUCTURED_ONLY").is_some() {
+        return;
+    }
+
     let mut g = c.benchmark_group("sbt_assemble");
     g.sample_size(10).warm_up_time(Duration::from_millis(500));
     for n in SIZES {
@@ -61,7 +80,7 @@ fn benches(c: &mut Criterion) {
     g.sample_size(10).warm_up_time(Duration::from_millis(300));
     for n in SIZES {
         let p = problem(n);
-        let s = SbtSolver::new(&p).expect("regular Q");
+        let s = SbtSolver::dense(&p).expect("regular Q");
         g.measurement_time(Duration::from_secs(2));
         g.bench_with_input(BenchmarkId::from_parameter(n), &s, |b, s| {
             b.iter(|| black_box(s.resistance_matrix([0.0; 3]).expect("finite")))

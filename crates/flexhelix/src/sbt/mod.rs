@@ -20,11 +20,13 @@ pub mod problem;
 pub mod segment;
 pub mod solver;
 pub mod stability;
+pub mod structured;
 
 pub use centreline::{Centreline, CurveDiscretisation, Segment, Shape};
 pub use problem::{Collocation, SbtProblem, SbtProblemBuilder, VelocityPoint};
-pub use solver::{SbtSolution, SbtSolver, assemble_matrix};
+pub use solver::{SbtSolution, SbtSolver, SolverMethod, assemble_matrix};
 pub use stability::{H_AUTO_OVER_A, H_MIN_OVER_A, MAX_SEGMENTS, auto_segments, stable_segment_range};
+pub use structured::is_screw_symmetric;
 
 /// Errors of the SBT solver.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -48,6 +50,8 @@ pub enum SbtError {
     VelocityCount { given: usize, expected: usize },
     #[error("{what} is not finite")]
     NonFinite { what: String },
+    #[error("the structured solver needs a centreline that a screw motion maps segment to segment")]
+    NotScrewSymmetric,
     #[error(
         "the collocation matrix Q is singular or not finite (pivot {index} = {pivot:e}); \
          a collocation point probably lies on another segment"
@@ -55,5 +59,7 @@ pub enum SbtError {
     Singular { index: usize, pivot: f64 },
 }
 
+#[cfg(test)]
+mod structured_tests;
 #[cfg(test)]
 mod tests;

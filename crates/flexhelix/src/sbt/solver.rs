@@ -4,12 +4,15 @@ use super::SbtError;
 use super::centreline::{Centreline, Segment};
 use super::problem::{Collocation, SbtProblem, VelocityPoint};
 use super::segment::segment_integrals;
+use super::structured::{Structured, is_screw_symmetric};
 use crate::vec3::{Mat3, Vec3, ZERO, add, axpy, cross, dot, is_finite, scale, sub};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::perm::PermRef;
 use faer::{Conj, Mat, MatMut, Par};
 use rayon::prelude::*;
+use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Parallel tasks of the dense LU and triangular solves. Fixed, not the pool's size: faer splits
 /// the work by this number, so results are bit-identical whatever RAYON_NUM_THREADS is (tested
@@ -53,10 +56,47 @@ fn collocation_point(seg: &Segment, a: f64, cs: (f64, f64)) -> Vec3 {
     add(seg.mid, add(scale(a * cs.0, seg.normal), scale(a * cs.1, seg.binormal)))
 }
 
-/// Assembles the 3N x 3N matrix Q of Eq. (20), v_alpha = Sum_beta Q_alpha,beta K_beta, with
-/// Q_alpha,beta = -(1/(8 pi eta)) (1/M) Sum_m [S_int + (a^2/2) D_int (I - e_beta e_beta^T)]
-/// evaluated at the M collocation points of segment alpha. Runs in parallel over the 3-column
-/// blocks beta (contiguous in faer's column-major storage). No stability check: for analysis.
+/// Q_jk of Eq. (20) for one problem: -(1/(8 pi eta)) (1/M) Sum_m [S_int + (a^2/2) D_int
+/// (I - e_k e_k^T)] of source segment k at the M collocation points of target segment j.
+struct Kernel {
+    table: [(f64, f64); MAX_POINTS],
+    points: usize,
+    radius: f64,
+    half_a2: f64,
+    pref: f64,
+}
+
+impl Kernel {
+    fn new(filament_radius: f64, viscosity: f64, collocation: Collocation, doublet_sign: f64) -> Self {
+        let (table, points) = circumference(collocation);
+        Kernel {
+            table,
+            points,
+            radius: filament_radius,
+            half_a2: doublet_sign * 0.5 * filament_radius * filament_radius,
+            pref: -1.0 / (8.0 * PI * viscosity * points as f64),
+        }
+    }
+
+    /// Q_jk in lab components for target segment j and source segment k.
+    fn block(&self, tgt: &Segment, src: &Segment) -> Mat3 {
+        let mut acc = [[0.0; 3]; 3];
+        for &cs in &self.table[..self.points] {
+            let b = influence(src, collocation_point(tgt, self.radius, cs), self.half_a2);
+            for i in 0..3 {
+                for j in 0..3 {
+                    acc[i][j] += b[i][j];
+                }
+            }
+        }
+        acc.map(|row| row.map(|v| self.pref * v))
+    }
+}
+
+/// Assembles the dense 3N x 3N matrix Q of Eq. (20), v_alpha = Sum_beta Q_alpha,beta K_beta (lab
+/// components). Runs in parallel over the 3-column blocks beta (contiguous in faer's
+/// column-major storage). No stability check: for analysis, and the oracle of the structured
+/// solver.
 pub fn assemble_matrix(
     centreline: &Centreline,
     filament_radius: f64,
@@ -78,25 +118,14 @@ pub(crate) fn assemble_signed(
     let segs = centreline.segments();
     let n = segs.len();
     let mut q = Mat::<f64>::zeros(3 * n, 3 * n);
-    let (table, m) = circumference(collocation);
-    let half_a2 = doublet_sign * 0.5 * filament_radius * filament_radius;
-    let pref = -1.0 / (8.0 * PI * viscosity * m as f64);
+    let kernel = Kernel::new(filament_radius, viscosity, collocation, doublet_sign);
     q.par_col_chunks_mut(3).enumerate().for_each(|(beta, mut cols): (usize, MatMut<'_, f64>)| {
         let src = &segs[beta];
         for (alpha, tgt) in segs.iter().enumerate() {
-            let mut acc = [[0.0; 3]; 3];
-            for &cs in &table[..m] {
-                let x = collocation_point(tgt, filament_radius, cs);
-                let b = influence(src, x, half_a2);
-                for i in 0..3 {
-                    for j in 0..3 {
-                        acc[i][j] += b[i][j];
-                    }
-                }
-            }
+            let b = kernel.block(tgt, src);
             for i in 0..3 {
                 for j in 0..3 {
-                    cols[(3 * alpha + i, j)] = pref * acc[i][j];
+                    cols[(3 * alpha + i, j)] = b[i][j];
                 }
             }
         }
@@ -104,32 +133,30 @@ pub(crate) fn assemble_signed(
     q
 }
 
-/// The LU factor of Q for one problem: solves for K given any velocities.
+/// How [`SbtSolver`] solves Q K = v.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolverMethod {
+    /// Dense LU with partial pivoting of the assembled 3N x 3N matrix: O(N^2) memory, O(N^3)
+    /// time. Any centreline.
+    Dense,
+    /// Block-Toeplitz GMRES with FFT products (module `structured`): O(N) memory,
+    /// O(N log N) per iteration. Centrelines with a screw symmetry (uniformly cut helix,
+    /// straight rod, ring).
+    Structured,
+}
+
+/// The dense LU factor of Q.
 #[derive(Debug)]
-pub struct SbtSolver {
-    problem: SbtProblem,
+struct DenseLu {
     lu: Mat<f64>,
     perm_fwd: Vec<usize>,
     perm_inv: Vec<usize>,
     norm1: f64,
 }
 
-impl SbtSolver {
-    /// Assembles Q and factors it (LU with partial pivoting, in place, Q is not kept).
-    pub fn new(problem: &SbtProblem) -> Result<Self, SbtError> {
-        let q = assemble_matrix(
-            problem.centreline(),
-            problem.filament_radius(),
-            problem.viscosity(),
-            problem.collocation(),
-        );
-        Self::from_matrix(problem, q)
-    }
-
-    /// Factors an assembled Q (from [`assemble_matrix`] for the same problem).
-    pub fn from_matrix(problem: &SbtProblem, mut q: Mat<f64>) -> Result<Self, SbtError> {
-        let dim = 3 * problem.segments();
-        assert_eq!(q.nrows(), dim, "Q does not belong to this problem");
+impl DenseLu {
+    fn factor(mut q: Mat<f64>) -> Result<Self, SbtError> {
+        let dim = q.nrows();
         let mut norm1 = 0.0_f64;
         for j in 0..dim {
             let c: f64 = q.col(j).iter().map(|v| v.abs()).sum();
@@ -157,14 +184,10 @@ impl SbtSolver {
                 return Err(SbtError::Singular { index: i, pivot: p });
             }
         }
-        Ok(SbtSolver { problem: problem.clone(), lu: q, perm_fwd, perm_inv, norm1 })
+        Ok(DenseLu { lu: q, perm_fwd, perm_inv, norm1 })
     }
 
-    pub fn problem(&self) -> &SbtProblem {
-        &self.problem
-    }
-
-    /// Solves Q K = rhs in place for every column of rhs (3N rows).
+    /// Solves Q K = rhs (or Q^T) in place for every column of rhs (3N rows).
     fn solve_in_place(&self, rhs: MatMut<'_, f64>, transpose: bool) {
         let dim = self.lu.nrows();
         let perm = PermRef::new_checked(&self.perm_fwd, &self.perm_inv, dim);
@@ -187,6 +210,119 @@ impl SbtSolver {
             solve::solve_in_place_with_conj(lu, lu, perm, Conj::No, rhs, par, MemStack::new(&mut buf));
         }
     }
+}
+
+#[derive(Debug)]
+enum Backend {
+    Dense(DenseLu),
+    /// The structured solver, with the dense LU built on first need if GMRES ever fails.
+    Structured(Box<Structured>, OnceLock<Result<DenseLu, SbtError>>),
+}
+
+/// Solves Q K = v for one problem, for any number of right-hand sides.
+#[derive(Debug)]
+pub struct SbtSolver {
+    problem: SbtProblem,
+    backend: Backend,
+    /// Largest GMRES iteration count so far (structured solver).
+    iterations: AtomicUsize,
+}
+
+impl SbtSolver {
+    /// The structured solver where the centreline has a screw symmetry, else the dense LU.
+    pub fn new(problem: &SbtProblem) -> Result<Self, SbtError> {
+        match Self::structured(problem) {
+            Ok(s) => Ok(s),
+            Err(SbtError::NotScrewSymmetric) => Self::dense(problem),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// Assembles Q and factors it (LU with partial pivoting, in place, Q is not kept).
+    pub fn dense(problem: &SbtProblem) -> Result<Self, SbtError> {
+        Self::from_matrix(problem, dense_matrix(problem))
+    }
+
+    /// Assembles the 2N - 1 Toeplitz blocks in segment frames and prepares the FFTs; fails with
+    /// [`SbtError::NotScrewSymmetric`] if no rigid motion maps each segment onto the next.
+    pub fn structured(problem: &SbtProblem) -> Result<Self, SbtError> {
+        let c = problem.centreline();
+        if !is_screw_symmetric(c) {
+            return Err(SbtError::NotScrewSymmetric);
+        }
+        let kernel = Kernel::new(problem.filament_radius(), problem.viscosity(), problem.collocation(), 1.0);
+        let s = Structured::new(c, |t, s| kernel.block(t, s));
+        let backend = match s {
+            Some(s) => Backend::Structured(Box::new(s), OnceLock::new()),
+            // A singular circulant preconditioner: use the dense LU.
+            None => Backend::Dense(DenseLu::factor(dense_matrix(problem))?),
+        };
+        Ok(SbtSolver { problem: problem.clone(), backend, iterations: AtomicUsize::new(0) })
+    }
+
+    /// Factors an assembled Q (from [`assemble_matrix`] for the same problem).
+    pub fn from_matrix(problem: &SbtProblem, q: Mat<f64>) -> Result<Self, SbtError> {
+        let dim = 3 * problem.segments();
+        assert_eq!(q.nrows(), dim, "Q does not belong to this problem");
+        Ok(SbtSolver {
+            problem: problem.clone(),
+            backend: Backend::Dense(DenseLu::factor(q)?),
+            iterations: AtomicUsize::new(0),
+        })
+    }
+
+    pub fn problem(&self) -> &SbtProblem {
+        &self.problem
+    }
+
+    /// The method in use.
+    pub fn method(&self) -> SolverMethod {
+        match self.backend {
+            Backend::Dense(_) => SolverMethod::Dense,
+            Backend::Structured(..) => SolverMethod::Structured,
+        }
+    }
+
+    /// Largest number of GMRES iterations any solve has taken so far (0 for the dense LU).
+    pub fn gmres_iterations(&self) -> usize {
+        self.iterations.load(Ordering::Relaxed)
+    }
+
+    /// Solves Q K = rhs (or Q^T K = rhs) in place for every column of rhs (3N rows).
+    fn solve_in_place(&self, mut rhs: MatMut<'_, f64>, transpose: bool) -> Result<(), SbtError> {
+        match &self.backend {
+            Backend::Dense(lu) => lu.solve_in_place(rhs, transpose),
+            Backend::Structured(s, fallback) => {
+                let mut cols: Vec<Vec<f64>> =
+                    (0..rhs.ncols()).map(|j| rhs.as_ref().col(j).iter().copied().collect()).collect();
+                match s.solve_columns(&mut cols, transpose) {
+                    Some(iters) => {
+                        self.iterations.fetch_max(iters, Ordering::Relaxed);
+                        for (j, c) in cols.iter().enumerate() {
+                            for (i, v) in c.iter().enumerate() {
+                                rhs[(i, j)] = *v;
+                            }
+                        }
+                    }
+                    None => {
+                        let lu = fallback
+                            .get_or_init(|| DenseLu::factor(dense_matrix(&self.problem)))
+                            .as_ref()
+                            .map_err(Clone::clone)?;
+                        lu.solve_in_place(rhs, transpose);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn norm1(&self) -> f64 {
+        match &self.backend {
+            Backend::Dense(lu) => lu.norm1,
+            Backend::Structured(s, _) => s.norm1(),
+        }
+    }
 
     fn solution(&self, k: Vec<Vec3>) -> SbtSolution {
         SbtSolution {
@@ -207,7 +343,7 @@ impl SbtSolver {
             return Err(SbtError::NonFinite { what: format!("velocity {i}") });
         }
         let mut rhs = Mat::<f64>::from_fn(3 * n, 1, |r, _| velocities[r / 3][r % 3]);
-        self.solve_in_place(rhs.as_mut(), false);
+        self.solve_in_place(rhs.as_mut(), false)?;
         Ok(self
             .solution((0..n).map(|b| [rhs[(3 * b, 0)], rhs[(3 * b + 1, 0)], rhs[(3 * b + 2, 0)]]).collect()))
     }
@@ -276,7 +412,7 @@ impl SbtSolver {
                 }
             }
         }
-        self.solve_in_place(rhs.as_mut(), false);
+        self.solve_in_place(rhs.as_mut(), false)?;
         let mut r = [[0.0; 6]; 6];
         for mode in 0..6 {
             let sol = self.solution(
@@ -294,19 +430,20 @@ impl SbtSolver {
         Ok(r)
     }
 
-    /// Estimate of the 1-norm condition number ||Q||_1 ||Q^-1||_1 (Hager-Higham estimator on
-    /// the LU factor; a lower bound, usually within a factor 3 of the true value).
-    pub fn condition_estimate(&self) -> f64 {
-        let dim = self.lu.nrows();
+    /// Estimate of the 1-norm condition number ||Q||_1 ||Q^-1||_1 (Hager-Higham estimator; a
+    /// lower bound, usually within a factor 3 of the true value). For the structured solver the
+    /// matrix is Q in segment frames (the same 2-norm condition number).
+    pub fn condition_estimate(&self) -> Result<f64, SbtError> {
+        let dim = 3 * self.problem.segments();
         let mut x = Mat::<f64>::from_fn(dim, 1, |_, _| 1.0 / dim as f64);
         let mut est = 0.0;
         let mut last_j = usize::MAX;
         for _ in 0..5 {
             let mut y = x.clone();
-            self.solve_in_place(y.as_mut(), false);
+            self.solve_frame_in_place(y.as_mut(), false)?;
             est = y.col(0).iter().map(|v| v.abs()).sum::<f64>();
             let mut z = Mat::<f64>::from_fn(dim, 1, |i, _| if y[(i, 0)] >= 0.0 { 1.0 } else { -1.0 });
-            self.solve_in_place(z.as_mut(), true);
+            self.solve_frame_in_place(z.as_mut(), true)?;
             let (j, zmax) =
                 (0..dim).map(|i| (i, z[(i, 0)].abs())).fold((0, 0.0), |b, c| if c.1 > b.1 { c } else { b });
             let ztx: f64 = (0..dim).map(|i| z[(i, 0)] * x[(i, 0)]).sum();
@@ -322,10 +459,46 @@ impl SbtSolver {
             let s = if i % 2 == 0 { 1.0 } else { -1.0 };
             s * (1.0 + i as f64 / (dim as f64 - 1.0).max(1.0))
         });
-        self.solve_in_place(alt.as_mut(), false);
+        self.solve_frame_in_place(alt.as_mut(), false)?;
         let alt_est = 2.0 * alt.col(0).iter().map(|v| v.abs()).sum::<f64>() / (3.0 * dim as f64);
-        self.norm1 * est.max(alt_est)
+        Ok(self.norm1() * est.max(alt_est))
     }
+
+    /// Like `solve_in_place`, but for the matrix whose 1-norm `norm1` measures: Q for the dense
+    /// LU, B = R^T Q R (segment frames) for the structured solver.
+    fn solve_frame_in_place(&self, mut rhs: MatMut<'_, f64>, transpose: bool) -> Result<(), SbtError> {
+        let frames: Vec<_> = self.problem.centreline().segments().iter().map(Segment::frame).collect();
+        let structured = matches!(self.backend, Backend::Structured(..));
+        let map = |rhs: &mut MatMut<'_, f64>, to_lab: bool| {
+            for j in 0..rhs.ncols() {
+                for (k, f) in frames.iter().enumerate() {
+                    let v = [rhs[(3 * k, j)], rhs[(3 * k + 1, j)], rhs[(3 * k + 2, j)]];
+                    let w = if to_lab { f.to_lab(v) } else { f.to_frame(v) };
+                    for i in 0..3 {
+                        rhs[(3 * k + i, j)] = w[i];
+                    }
+                }
+            }
+        };
+        if structured {
+            map(&mut rhs, true);
+        }
+        self.solve_in_place(rhs.as_mut(), transpose)?;
+        if structured {
+            map(&mut rhs, false);
+        }
+        Ok(())
+    }
+}
+
+/// The dense Q of a problem.
+fn dense_matrix(problem: &SbtProblem) -> Mat<f64> {
+    assemble_matrix(
+        problem.centreline(),
+        problem.filament_radius(),
+        problem.viscosity(),
+        problem.collocation(),
+    )
 }
 
 /// Force per length K on every segment (fluid on filament) for one right-hand side.

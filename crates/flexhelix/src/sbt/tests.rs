@@ -285,7 +285,11 @@ fn resistance_matrix_columns_match_single_solves() {
         let expect: f64 = -(0..6).map(|j| r[i][j] * uw[j]).sum::<f64>();
         let got = if i < 3 { f[i] } else { t[i - 3] };
         let scale = if i < 3 { norm(f) } else { norm(t) };
-        assert!((got - expect).abs() < 1e-10 * scale);
+        assert!(
+            (got - expect).abs() < 1e-10 * scale,
+            "{i}: {got:e} {expect:e} {:e}",
+            (got - expect).abs() / scale
+        );
     }
     // solve_rigid is the motion about the origin.
     let a = s.solve_rigid(u, w).unwrap();
@@ -386,7 +390,7 @@ fn condition_number_jumps_below_the_stability_limit() {
     assert!(bad > 1000.0, "{bad}");
     // The cheap estimate agrees with the SVD value within a small factor.
     let p = SbtProblem::builder(Shape::Straight { length: 100.0 }, 1.0, 1.0).segments(40).build().unwrap();
-    let est = SbtSolver::new(&p).unwrap().condition_estimate();
+    let est = SbtSolver::new(&p).unwrap().condition_estimate().unwrap();
     assert!(est > 0.5 * limit && est < 5.0 * limit, "{est} vs {limit}");
 }
 
