@@ -21,6 +21,8 @@
 use super::centreline::{Centreline, Segment};
 use crate::geometry::Frame;
 use crate::vec3::{Mat3, Vec3, norm, sub};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 use rustfft::num_complex::Complex64 as C64;
 use rustfft::{Fft, FftPlanner};
@@ -364,7 +366,9 @@ fn gmres(
             return (beta <= 1e3 * target).then_some((x, iterations));
         }
         best = beta;
-        let mut v: Vec<Vec<C64>> = vec![r.iter().map(|c| c / beta).collect()];
+        // Krylov basis, column-major dim x (RESTART + 1).
+        let mut v: Vec<C64> = Vec::with_capacity(dim * (RESTART + 1));
+        v.extend(r.iter().map(|c| c / beta));
         let mut h = vec![[zero; RESTART + 1]; RESTART];
         let mut cs = [0.0; RESTART];
         let mut sn = [zero; RESTART];
@@ -372,12 +376,20 @@ fn gmres(
         g[0] = C64::new(beta, 0.0);
         let mut used = 0;
         for j in 0..RESTART {
-            pc(&v[j], &mut z, &mut buf);
+            pc(&v[j * dim..(j + 1) * dim], &mut z, &mut buf);
             op(&z, &mut w, &mut buf);
-            for (i, vi) in v.iter().enumerate() {
-                let hij: C64 = vi.iter().zip(&w).map(|(a, b)| a.conj() * b).sum();
-                h[j][i] = hij;
-                w.iter_mut().zip(vi).for_each(|(wk, vk)| *wk -= hij * vk);
+            // Classical Gram-Schmidt twice (as accurate as modified, and matrix-vector products).
+            let basis = MatRef::from_column_major_slice(&v[..(j + 1) * dim], dim, j + 1);
+            let mut coef = [zero; RESTART + 1];
+            for _ in 0..2 {
+                let mut c = MatMut::from_column_major_slice_mut(&mut coef[..j + 1], j + 1, 1);
+                let wm = MatRef::from_column_major_slice(&w, dim, 1);
+                matmul(c.as_mut(), Accum::Replace, basis.adjoint(), wm, C64::new(1.0, 0.0), Par::Seq);
+                let wm = MatMut::from_column_major_slice_mut(&mut w, dim, 1);
+                matmul(wm, Accum::Add, basis, c.as_ref(), C64::new(-1.0, 0.0), Par::Seq);
+                for i in 0..=j {
+                    h[j][i] += coef[i];
+                }
             }
             let hn = norm2(&w);
             h[j][j + 1] = C64::new(hn, 0.0);
@@ -407,7 +419,7 @@ fn gmres(
             if g[j + 1].norm() <= target || iterations >= MAX_ITERATIONS || hn == 0.0 {
                 break;
             }
-            v.push(w.iter().map(|c| c / hn).collect());
+            v.extend(w.iter().map(|c| c / hn));
         }
         // y = H^-1 g (upper triangular), x += M^-1 V y.
         let mut y = [zero; RESTART];
@@ -419,7 +431,7 @@ fn gmres(
             y[i] = s / h[i][i];
         }
         w.iter_mut().for_each(|c| *c = zero);
-        for (i, vi) in v.iter().enumerate().take(used) {
+        for (i, vi) in v.chunks_exact(dim).enumerate().take(used) {
             w.iter_mut().zip(vi).for_each(|(wk, vk)| *wk += y[i] * vk);
         }
         pc(&w, &mut z, &mut buf);
