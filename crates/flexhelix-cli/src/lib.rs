@@ -8,3 +8,4 @@ pub mod reproduce;
 pub mod resistance;
 pub mod solve;
 pub mod stiffness;
+pub mod sweep;

@@ -4,7 +4,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 use flexhelix_cli::output::{UserError, write_atomic};
 use flexhelix_cli::reference::{SHIPPED_CASES, case_reference, summary_line};
-use flexhelix_cli::{case, reproduce, resistance, solve, stiffness};
+use flexhelix_cli::{case, reproduce, resistance, solve, stiffness, sweep};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -100,6 +100,40 @@ flexhelix stiffness cases/close-coil-axial-flow.toml --slope 0.05s --json")]
         #[arg(long)]
         json: bool,
     },
+    /// Solve a case over a grid of parameter values (in parallel, optionally in shards).
+    #[command(
+        after_help = "Writes DIR/results.csv (one row per case: case, the swept values, the flattened \
+solve --json report, error), DIR/sweep.json and DIR/dz.svg, DIR/dz.png. See docs/sweep.md.\n\n\
+Example:\n  flexhelix sweep sweeps/pitch-rotation.toml --out pitch\n\n\
+Example, in three shards (e.g. on three machines), then joined:\n  \
+flexhelix sweep sweeps/pitch-rotation.toml --out part1 --shard 1/3\n  \
+flexhelix sweep sweeps/pitch-rotation.toml --out part2 --shard 2/3\n  \
+flexhelix sweep sweeps/pitch-rotation.toml --out part3 --shard 3/3\n  \
+flexhelix sweep --merge part1 part2 part3 --out pitch\n\n\
+A sweep file:\n  base = \"../cases/open-coil-rotation.toml\"   # relative to the sweep file\n  \
+[sweep]\n  \"filament.pitch\" = { from = \"0.5 um\", to = \"5 um\", steps = 50 }\n  \
+\"hydrodynamics.model\" = [\"rft\", \"sbt\"]   # crossed (first key outermost) unless zip = true"
+    )]
+    Sweep {
+        /// Sweep file (TOML); see docs/sweep.md.
+        #[arg(required_unless_present = "merge", conflicts_with = "merge", value_name = "SWEEP.toml")]
+        sweep: Option<PathBuf>,
+        /// Join the --out directories of shard runs (results.csv + sweep.json) instead of running.
+        #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with = "shard")]
+        merge: Vec<PathBuf>,
+        /// Output directory (created if missing; must be empty unless --force).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Run only shard K of N: the cases with index % N == K - 1 (1 <= K <= N).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Write into a non-empty directory, replacing files of the same names.
+        #[arg(long)]
+        force: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
 }
 
 fn read_case(path: &Path) -> anyhow::Result<case::Case> {
@@ -155,6 +189,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::CaseReference => print!("{}", case_reference()),
         Command::Stiffness { case, extension, slope, json } => {
             stiffness::run(&stiffness::StiffnessArgs { case, extension, slope, json })?;
+        }
+        Command::Sweep { sweep, merge, out, shard, force, quiet } => {
+            sweep::run(&sweep::SweepArgs { sweep, merge, out, shard, force, quiet })?;
         }
         Command::Reproduce { out, json, quiet, force } => {
             reproduce::run(&reproduce::ReproduceArgs { out, json, quiet, force })?;
