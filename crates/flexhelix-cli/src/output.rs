@@ -60,3 +60,25 @@ pub fn vec(v: [f64; 3], unit: &str) -> String {
     let s = format!("({}, {}, {})", sig(v[0]), sig(v[1]), sig(v[2]));
     if unit.is_empty() { s } else { format!("{s} {unit}") }
 }
+
+/// Creates the `--out` directory, or checks that it is empty unless `force`.
+pub fn prepare_dir(dir: &Path, force: bool) -> anyhow::Result<()> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            return Err(UserError(format!("--out {}: exists and is not a directory", dir.display())).into());
+        }
+        let mut entries = std::fs::read_dir(dir)
+            .map_err(|e| UserError(format!("--out {}: cannot read directory: {e}", dir.display())))?;
+        if entries.next().is_some() && !force {
+            return Err(UserError(format!(
+                "--out {}: directory is not empty; use --force to write into it (files of the same names are replaced)",
+                dir.display()
+            ))
+            .into());
+        }
+    } else {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| UserError(format!("--out {}: cannot create directory: {e}", dir.display())))?;
+    }
+    Ok(())
+}

@@ -5,7 +5,7 @@
 //! densities on the rigid helix for one problem. Given them, the extension follows from the same rod
 //! solver ([`Problem::solve_with`]). Without them the SBT fields stay empty (CSV) or null (JSON).
 
-use crate::output::{UserError, sig, write_atomic};
+use crate::output::{prepare_dir, sig, write_atomic};
 use crate::plot::{self, Chart, LegendPosition, LineStyle, PALETTE, Series};
 use anyhow::Context;
 use flexhelix::closed_form;
@@ -19,7 +19,7 @@ use serde::Serialize;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// Options of `flexhelix reproduce`.
@@ -1107,26 +1107,6 @@ pub struct FigureFiles {
 pub const FIGURES: [&str; 6] = ["fig3", "fig4", "fig5", "fig6", "fig7", "fig8"];
 
 /// Refuse a non-empty directory without --force; create it if missing.
-fn prepare_dir(dir: &Path, force: bool) -> anyhow::Result<()> {
-    if dir.exists() {
-        if !dir.is_dir() {
-            return Err(UserError(format!("--out {}: exists and is not a directory", dir.display())).into());
-        }
-        let mut entries = std::fs::read_dir(dir)
-            .map_err(|e| UserError(format!("--out {}: cannot read directory: {e}", dir.display())))?;
-        if entries.next().is_some() && !force {
-            return Err(UserError(format!(
-                "--out {}: directory is not empty; use --force to write into it (files of the same names are replaced)",
-                dir.display()
-            ))
-            .into());
-        }
-    } else {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| UserError(format!("--out {}: cannot create directory: {e}", dir.display())))?;
-    }
-    Ok(())
-}
 
 fn csv_bytes(header: &[&str], rows: impl IntoIterator<Item = Vec<String>>) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());

@@ -833,26 +833,6 @@ pub fn parse_shard(s: &str) -> Result<Shard, UserError> {
 
 /// Refuse a non-empty directory without --force; create it if missing. (Same rule as
 /// `reproduce --out`, whose helper is private to reproduce.rs.)
-fn prepare_dir(dir: &Path, force: bool) -> anyhow::Result<()> {
-    if dir.exists() {
-        if !dir.is_dir() {
-            return Err(user(format!("--out {}: exists and is not a directory", dir.display())).into());
-        }
-        let mut entries = std::fs::read_dir(dir)
-            .map_err(|e| user(format!("--out {}: cannot read directory: {e}", dir.display())))?;
-        if entries.next().is_some() && !force {
-            return Err(user(format!(
-                "--out {}: directory is not empty; use --force to write into it (files of the same names are replaced)",
-                dir.display()
-            ))
-            .into());
-        }
-    } else {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| user(format!("--out {}: cannot create directory: {e}", dir.display())))?;
-    }
-    Ok(())
-}
 
 fn progress(quiet: bool, total: u64) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
@@ -886,7 +866,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                 None => Shard::ALL,
             };
             let sweep = load_sweep(path)?;
-            prepare_dir(&args.out, args.force)?;
+            crate::output::prepare_dir(&args.out, args.force)?;
             let total = sweep.cases();
             let indices: Vec<usize> = (0..total).filter(|i| shard.contains(*i)).collect();
             let pb = progress(args.quiet, indices.len() as u64);
@@ -919,7 +899,7 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                 return Err(user("--shard applies to a sweep run, not to --merge").into());
             }
             let merged = merge(&args.merge)?;
-            prepare_dir(&args.out, args.force)?;
+            crate::output::prepare_dir(&args.out, args.force)?;
             merged
         }
         _ => {

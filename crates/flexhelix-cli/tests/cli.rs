@@ -220,7 +220,7 @@ fn slender_body_solve_reports_segments_and_beats_rft_for_the_close_coil() {
 
 #[test]
 fn every_subcommand_help_teaches_with_an_example() {
-    for sub in ["solve", "resistance", "cases", "case-reference", "reproduce", "stiffness"] {
+    for sub in ["solve", "resistance", "cases", "case-reference", "reproduce", "stiffness", "sweep"] {
         let out = flexhelix(&[sub, "--help"]);
         assert!(out.status.success(), "{sub}");
         let text = String::from_utf8_lossy(&out.stdout);
