@@ -65,6 +65,10 @@ pub enum Model {
     Sbt { segments: Option<usize>, collocation: Collocation },
 }
 
+/// Points (plus one) at which the deflection is checked for the LargeDeflection warning; the rod
+/// is solved on this grid so that the check reads stored states.
+const DEFLECTION_SAMPLES: usize = 64;
+
 /// A complete linear problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Problem {
@@ -249,7 +253,7 @@ impl Problem {
             (Some(k), true) => Loading::new().with_force_density(k),
             _ => self.loading()?,
         };
-        let rod = self.rod.solve(&self.helix, &loading)?;
+        let rod = self.rod.solve_with_grid(&self.helix, &loading, DEFLECTION_SAMPLES)?;
         let zeta_par = match self.viscosity {
             Some(eta) => Some(Rft::slender(eta, &self.helix, self.rft_lambda)?.zeta_par),
             None => None,
@@ -272,7 +276,7 @@ impl Problem {
         if small_parameter > 0.1 {
             warnings.push(Warning::SmallParameter { value: small_parameter });
         }
-        let (max_rotation, max_disp) = rod.max_deflection(64);
+        let (max_rotation, max_disp) = rod.max_deflection(DEFLECTION_SAMPLES);
         let max_displacement_over_length = max_disp / l;
         if max_rotation > 0.1 || max_displacement_over_length > 0.1 {
             warnings.push(Warning::LargeDeflection { max_rotation, max_displacement_over_length });

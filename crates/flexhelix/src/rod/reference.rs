@@ -1,32 +1,15 @@
-//! Linear Kirchhoff rod theory for the clamped-free helix (App. A, corrected).
+//! The reference propagator: the original formulation, kept as an independent oracle for the
+//! fast solver of the parent module (tests/rod_fast_oracle.rs).
 //!
-//! In components along the undeformed frame (e1, e2, e3) = (n, b, t), with the Darboux vector
-//! Omega0 = (0, kappa0, tau0), the first-order equations have constant coefficients:
-//!
-//! ```text
-//! F' = -Omega0 x F - K                       Eqs. (A1)-(A3)
-//! M' = -Omega0 x M - e3 x F - N              Eqs. (A7)-(A9)
-//! J' = -Omega0 x J + (M1/A, M2/A, M3/C)      Eqs. (A10), (A14)-(A16); J = small rotation theta
-//! D' = -Omega0 x D + J x e3                  Eqs. (A17)-(A18); D = displacement dr
-//! Z' = -sin(alpha) J1                        Eq. (A18); Z = z . dr
-//! ```
-//!
-//! Z duplicates the z component of D on purpose: for a nearly straight helix a large lateral
-//! displacement enters D2 and D3 and cancels in z . dr = D2 sin(alpha) + D3 cos(alpha); the
-//! separate state keeps dz(L) to full relative precision.
-//!
-//! with J(0) = D(0) = 0 (clamped) and F(L), M(L) the end load (free end). A lab-constant load has
-//! frame components k with k' = -Omega0 x k, a frame-constant one k' = 0, so on each piece of
-//! constant load the augmented 24-component system y' = G y is homogeneous and is propagated
-//! exactly by exp(G h). Smooth loads given as functions of s add the Duhamel integral
-//! Int exp(G (s - s')) b(s') ds', evaluated by Gauss-Legendre quadrature.
-//!
-//! Internally lengths are in units of R, forces of A/R^2 and moments of A/R, so that every entry
-//! of G is of order one (SI entries span 1/A ~ 1e24 to sigma ~ 1e6, which would wreck the
-//! scaling and squaring of the exponential).
+//! The 25-component augmented state (F, M, J, D, K_lab, N_lab, K_frame, N_frame, Z) in frame
+//! components (n, b, t), propagated by a dense [13/13] Pade exponential (crate::expm) of G h in
+//! steps of at most 4 R, cached by h. (F, M) are integrated backward from the free end, (J, D, Z)
+//! forward from the clamp. Z = z . dr duplicates the z component of D so that a nearly straight
+//! helix keeps dz(L) to full relative precision. About 100 times slower than the fast solver.
 
+use super::{LinearRod, RodError, RodState, gauss_legendre};
 use crate::expm::{Square, expm, mul_vec};
-use crate::geometry::{Frame, Helix};
+use crate::geometry::Helix;
 use crate::loads::{Basis, Distributed, LoadError, Loading, Profile};
 use crate::vec3::{Vec3, ZERO, add};
 use std::collections::HashMap;
@@ -51,75 +34,37 @@ const GAUSS_POINTS: usize = 10;
 /// Longest exact propagation step, in units of R.
 const MAX_STEP_RADII: f64 = 4.0;
 
-/// Invalid rod parameters or loads.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum RodError {
-    #[error("{name} = {value:e} N m^2: must be positive and finite")]
-    Stiffness { name: &'static str, value: f64 },
-    #[error(transparent)]
-    Load(#[from] LoadError),
-}
-
-/// Elastic constants of the rod: bending stiffness A (= B, circular section) and twist
-/// stiffness C, Eq. (6).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LinearRod {
-    bending: f64,
-    twist: f64,
-}
-
-impl LinearRod {
-    /// Rod with bending stiffness A and twist stiffness C (N m^2).
-    pub fn new(bending: f64, twist: f64) -> Result<Self, RodError> {
-        for (name, value) in [("bending_stiffness", bending), ("twist_stiffness", twist)] {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(RodError::Stiffness { name, value });
-            }
-        }
-        Ok(LinearRod { bending, twist })
+/// Solve the clamped-free boundary-value problem for `loading` on `helix` with the reference
+/// propagator.
+pub fn solve(rod: &LinearRod, helix: &Helix, loading: &Loading) -> Result<ReferenceSolution, RodError> {
+    loading.validate()?;
+    let prop = Propagator::new(helix, rod);
+    let pieces = pieces(helix, loading);
+    // (F, M) do not depend on (J, D, Z): integrate them backward from the end load, where they
+    // are known, so that nothing large cancels (shooting from the clamp would lose digits
+    // like (L/R)^3).
+    let tip = helix.frame(helix.length());
+    let (f_end, m_end) = loading.end.at_tip(helix);
+    let mut x = [0.0; NX];
+    x[..3].copy_from_slice(&tip.to_frame(f_end));
+    x[3..6].copy_from_slice(&tip.to_frame(m_end));
+    let end_fm: [f64; 6] = x[..6].try_into().unwrap_or([0.0; 6]);
+    let mut fm = vec![[0.0; 6]; pieces.len()];
+    for (i, p) in pieces.iter().enumerate().rev() {
+        x[6..].fill(0.0);
+        x = prop.propagate(&x, p, p.s1, p.s0, helix, loading)?;
+        fm[i].copy_from_slice(&x[..6]);
     }
-    /// C = A, the paper's case.
-    pub fn isotropic(bending: f64) -> Result<Self, RodError> {
-        Self::new(bending, bending)
+    // Forward pass for (J, D, Z) from the clamp, (F, M) reset at each piece start.
+    let mut x = [0.0; NX];
+    let mut starts = Vec::with_capacity(pieces.len());
+    for (p, fm0) in pieces.iter().zip(&fm) {
+        x[..6].copy_from_slice(fm0);
+        starts.push(x);
+        x = prop.propagate(&x, p, p.s0, p.s1, helix, loading)?;
     }
-    pub fn bending_stiffness(&self) -> f64 {
-        self.bending
-    }
-    pub fn twist_stiffness(&self) -> f64 {
-        self.twist
-    }
-
-    /// Solve the clamped-free boundary-value problem for `loading` on `helix`.
-    pub fn solve(&self, helix: &Helix, loading: &Loading) -> Result<RodSolution, RodError> {
-        loading.validate()?;
-        let prop = Propagator::new(helix, self);
-        let pieces = pieces(helix, loading);
-        // (F, M) do not depend on (J, D, Z): integrate them backward from the end load, where they
-        // are known, so that nothing large cancels (shooting from the clamp would lose digits
-        // like (L/R)^3).
-        let tip = helix.frame(helix.length());
-        let (f_end, m_end) = loading.end.at_tip(helix);
-        let mut x = [0.0; NX];
-        x[..3].copy_from_slice(&tip.to_frame(f_end));
-        x[3..6].copy_from_slice(&tip.to_frame(m_end));
-        let end_fm: [f64; 6] = x[..6].try_into().unwrap_or([0.0; 6]);
-        let mut fm = vec![[0.0; 6]; pieces.len()];
-        for (i, p) in pieces.iter().enumerate().rev() {
-            x[6..].fill(0.0);
-            x = prop.propagate(&x, p, p.s1, p.s0, helix, loading)?;
-            fm[i].copy_from_slice(&x[..6]);
-        }
-        // Forward pass for (J, D, Z) from the clamp, (F, M) reset at each piece start.
-        let mut x = [0.0; NX];
-        let mut starts = Vec::with_capacity(pieces.len());
-        for (p, fm0) in pieces.iter().zip(&fm) {
-            x[..6].copy_from_slice(fm0);
-            starts.push(x);
-            x = prop.propagate(&x, p, p.s0, p.s1, helix, loading)?;
-        }
-        x[..6].copy_from_slice(&end_fm);
-        Ok(RodSolution { helix: *helix, rod: *self, loading: loading.clone(), prop, pieces, starts, end: x })
-    }
+    x[..6].copy_from_slice(&end_fm);
+    Ok(ReferenceSolution { helix: *helix, rod: *rod, loading: loading.clone(), prop, pieces, starts, end: x })
 }
 
 /// One interval of constant (lab- and frame-) load components.
@@ -320,50 +265,9 @@ impl Propagator {
     }
 }
 
-/// Nodes and weights of n-point Gauss-Legendre quadrature on [-1, 1].
-pub(crate) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-16 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
-}
-
-/// State of the deformed rod at arc length s; vectors in lab components.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RodState {
-    pub s: f64,
-    /// Undeformed frame at s (use `frame.to_frame` for (n, b, t) components).
-    pub frame: Frame,
-    /// Internal force F(s), N.
-    pub force: Vec3,
-    /// Internal moment M(s) about r(s), N m.
-    pub moment: Vec3,
-    /// Small rotation theta(s) of the material frame, rad.
-    pub rotation: Vec3,
-    /// Displacement dr(s) of the centreline, m.
-    pub displacement: Vec3,
-}
-
-/// Solution of the linear clamped-free rod problem.
+/// Solution by the reference propagator.
 #[derive(Debug)]
-pub struct RodSolution {
+pub struct ReferenceSolution {
     helix: Helix,
     rod: LinearRod,
     loading: Loading,
@@ -373,7 +277,7 @@ pub struct RodSolution {
     end: [f64; NX],
 }
 
-impl RodSolution {
+impl ReferenceSolution {
     pub fn helix(&self) -> &Helix {
         &self.helix
     }
@@ -447,53 +351,5 @@ impl RodSolution {
         self.sample(samples).iter().fold((0.0, 0.0), |(t, d), st| {
             (t.max(crate::vec3::norm(st.rotation)), d.max(crate::vec3::norm(st.displacement)))
         })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::loads::{EndLoad, LineOfAction};
-    use approx::assert_relative_eq;
-
-    #[test]
-    fn gauss_legendre_integrates_polynomials_exactly() {
-        let nodes = gauss_legendre(10);
-        for p in 0..20 {
-            let q: f64 = nodes.iter().map(|(x, w)| w * x.powi(p)).sum();
-            let exact = if p % 2 == 1 { 0.0 } else { 2.0 / (p as f64 + 1.0) };
-            assert!((q - exact).abs() < 1e-14, "x^{p}: {q} vs {exact}");
-        }
-    }
-
-    #[test]
-    fn axis_end_force_matches_eq23() {
-        // Eq. (23), derived in docs/theory.md: dz/L = F R^2/A (1 - (R/L) sin(u)/sin(alpha)).
-        for pitch in [2.4e-6, -2.4e-6, 0.9e-6] {
-            let h = Helix::with_turns(0.22e-6, pitch, 3.7, 0.01e-6).unwrap();
-            let rod = LinearRod::isotropic(1e-24).unwrap();
-            let f = 1e-12;
-            let load = Loading::new().with_end_load(EndLoad {
-                force: [0.0, 0.0, f],
-                line_of_action: LineOfAction::Axis,
-                moment: ZERO,
-            });
-            let sol = rod.solve(&h, &load).unwrap();
-            let (r, l, a) = (h.radius(), h.length(), h.pitch_angle());
-            let u = l * a.sin() / r;
-            let expect = f * r * r / 1e-24 * l * (1.0 - (r / l) * u.sin() / a.sin());
-            assert_relative_eq!(sol.dz(), expect, max_relative = 1e-11);
-            // Chained sampling agrees with direct evaluation.
-            for (k, st) in sol.sample(7).iter().enumerate() {
-                let d = sol.state(l * k as f64 / 7.0);
-                assert!(
-                    crate::vec3::norm(crate::vec3::sub(st.displacement, d.displacement))
-                        < 1e-12 * expect.abs()
-                );
-            }
-            // Free end: internal force equals the applied one everywhere (no distributed load).
-            let mid = sol.state(0.4 * l);
-            assert_relative_eq!(mid.force[2], f, max_relative = 1e-12);
-        }
     }
 }
