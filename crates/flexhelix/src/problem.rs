@@ -65,10 +65,6 @@ pub enum Model {
     Sbt { segments: Option<usize>, collocation: Collocation },
 }
 
-/// Points (plus one) at which the deflection is checked for the LargeDeflection warning; the rod
-/// is solved on this grid so that the check reads stored states.
-const DEFLECTION_SAMPLES: usize = 64;
-
 /// A complete linear problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Problem {
@@ -253,6 +249,9 @@ impl Problem {
             (Some(k), true) => Loading::new().with_force_density(k),
             _ => self.loading()?,
         };
+        // Points (plus one) at which the deflection is checked for the LargeDeflection warning;
+        // the rod is solved on this grid so that the check reads stored states.
+        const DEFLECTION_SAMPLES: usize = 64;
         let rod = self.rod.solve_with_grid(&self.helix, &loading, DEFLECTION_SAMPLES)?;
         let zeta_par = match self.viscosity {
             Some(eta) => Some(Rft::slender(eta, &self.helix, self.rft_lambda)?.zeta_par),

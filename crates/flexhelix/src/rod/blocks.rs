@@ -119,12 +119,22 @@ impl<const NB: usize, const T: usize> BlockTri<NB, T> {
         (self.nz >> tri(i, j)) & 1 == 1
     }
 
-    pub(crate) fn mul(&self, o: &Self) -> Self {
+    fn mul(&self, o: &Self) -> Self {
         let mut c = Self::zero();
+        self.mul_into(o, &mut c);
+        c
+    }
+
+    /// c = self o (every block of c is written).
+    fn mul_into(&self, o: &Self, c: &mut Self) {
+        c.nz = 0;
         for i in 0..NB {
+            let mut acc = ZERO3;
             if self.has(i, i) && o.has(i, i) {
-                c.set(i, i, axial_mul(&self.b[tri(i, i)], &o.b[tri(i, i)]));
+                acc = axial_mul(&self.b[tri(i, i)], &o.b[tri(i, i)]);
+                c.nz |= 1 << tri(i, i);
             }
+            c.b[tri(i, i)] = acc;
             for j in 0..i {
                 let mut acc = ZERO3;
                 let mut any = false;
@@ -142,85 +152,49 @@ impl<const NB: usize, const T: usize> BlockTri<NB, T> {
                     mac_left(&mut acc, &self.b[tri(i, i)], &o.b[tri(i, j)]);
                     any = true;
                 }
+                c.b[tri(i, j)] = acc;
                 if any {
-                    c.set(i, j, acc);
+                    c.nz |= 1 << tri(i, j);
                 }
             }
         }
-        c
     }
 
-    /// sum_k c_k M_k + d I.
-    fn combine(terms: &[(f64, &Self)], d: f64) -> Self {
-        let mut out = Self::zero();
-        for &(c, m) in terms {
-            for p in 0..T {
-                if (m.nz >> p) & 1 == 1 {
-                    for i in 0..3 {
-                        for j in 0..3 {
-                            out.b[p][i][j] += c * m.b[p][i][j];
-                        }
+    /// out = sum_k c_k M_k + d I (out zero on entry). Blocks outside a mask are zero, so whole
+    /// matrices are combined without looking at the masks.
+    fn combine_into(ms: &[&Self], c: &[f64], d: f64, out: &mut Self) {
+        for (m, &x) in ms.iter().zip(c) {
+            for (bo, bm) in out.b.iter_mut().zip(&m.b) {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        bo[i][j] += x * bm[i][j];
                     }
                 }
             }
             out.nz |= m.nz;
         }
-        if d != 0.0 {
-            for i in 0..NB {
-                let p = tri(i, i);
-                for k in 0..3 {
-                    out.b[p][k][k] += d;
-                }
-                out.nz |= 1 << p;
-            }
-        }
-        out
-    }
-
-    /// (sum_k cu_k M_k + du I, sum_k cv_k M_k + dv I) in one pass.
-    fn combine2(ms: &[&Self], cu: &[f64], du: f64, cv: &[f64], dv: f64) -> (Self, Self) {
-        let (mut u, mut v) = (Self::zero(), Self::zero());
-        for p in 0..T {
-            let (bu, bv) = (&mut u.b[p], &mut v.b[p]);
-            for (k, m) in ms.iter().enumerate() {
-                if (m.nz >> p) & 1 == 1 {
-                    let (x, y, mb) = (cu[k], cv[k], &m.b[p]);
-                    for i in 0..3 {
-                        for j in 0..3 {
-                            bu[i][j] += x * mb[i][j];
-                            bv[i][j] += y * mb[i][j];
-                        }
-                    }
-                }
-            }
-        }
-        let nz = ms.iter().fold(0, |a, m| a | m.nz);
-        (u.nz, v.nz) = (nz, nz);
         for i in 0..NB {
             let p = tri(i, i);
             for k in 0..3 {
-                u.b[p][k][k] += du;
-                v.b[p][k][k] += dv;
+                out.b[p][k][k] += d;
             }
-            u.nz |= 1 << p;
-            v.nz |= 1 << p;
+            out.nz |= 1 << p;
         }
-        (u, v)
     }
 
-    /// (v - u, v + u).
-    fn minus_plus(v: &Self, u: &Self) -> (Self, Self) {
-        let (mut p, mut q) = (Self::zero(), Self::zero());
-        for k in 0..T {
+    /// (v, u) = (v - u, v + u).
+    fn minus_plus(v: &mut Self, u: &mut Self) {
+        for (bv, bu) in v.b.iter_mut().zip(u.b.iter_mut()) {
             for i in 0..3 {
                 for j in 0..3 {
-                    p.b[k][i][j] = v.b[k][i][j] - u.b[k][i][j];
-                    q.b[k][i][j] = v.b[k][i][j] + u.b[k][i][j];
+                    let (a, b) = (bv[i][j], bu[i][j]);
+                    bv[i][j] = a - b;
+                    bu[i][j] = a + b;
                 }
             }
         }
-        (p.nz, q.nz) = (u.nz | v.nz, u.nz | v.nz);
-        (p, q)
+        v.nz |= u.nz;
+        u.nz = v.nz;
     }
 
     fn norm1(&self) -> f64 {
@@ -318,7 +292,6 @@ impl<const NB: usize, const T: usize> BlockTri<NB, T> {
             5.371920351148152e0,
         ];
         let nrm = self.norm1();
-        let a2 = self.mul(self);
         // [m/m] Pade, m = 3, 5, 7, 9: U = A (b1 I + b3 A^2 + ...), V = b0 I + b2 A^2 + ...
         const B3: [f64; 4] = [120.0, 60.0, 12.0, 1.0];
         const B5: [f64; 6] = [30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0];
@@ -335,61 +308,76 @@ impl<const NB: usize, const T: usize> BlockTri<NB, T> {
             90.0,
             1.0,
         ];
-        let low = |b: &[f64], powers: &[&Self]| {
-            let k = powers.len();
-            let cu: Vec<f64> = (0..k).map(|i| b[2 * i + 3]).collect();
-            let cv: Vec<f64> = (0..k).map(|i| b[2 * i + 2]).collect();
-            let (ui, v) = Self::combine2(powers, &cu, b[1], &cv, b[0]);
-            (self.mul(&ui), v, 0)
-        };
-        let (u, v, squarings) = if nrm <= THETA[0] {
-            low(&B3, &[&a2])
-        } else if nrm <= THETA[1] {
-            let a4 = a2.mul(&a2);
-            low(&B5, &[&a2, &a4])
-        } else if nrm <= THETA[2] {
-            let a4 = a2.mul(&a2);
-            let a6 = a4.mul(&a2);
-            low(&B7, &[&a2, &a4, &a6])
-        } else if nrm <= THETA[3] {
-            let a4 = a2.mul(&a2);
-            let a6 = a4.mul(&a2);
-            let a8 = a4.mul(&a4);
-            low(&B9, &[&a2, &a4, &a6, &a8])
+        const B13: [f64; 14] = [
+            64764752532480000.0,
+            32382376266240000.0,
+            7771770303897600.0,
+            1187353796428800.0,
+            129060195264000.0,
+            10559470521600.0,
+            670442572800.0,
+            33522128640.0,
+            1323241920.0,
+            40840800.0,
+            960960.0,
+            16380.0,
+            182.0,
+            1.0,
+        ];
+        let (mut u, mut v) = (Self::zero(), Self::zero());
+        let mut squarings = 0;
+        // pw = A^2, A^4, A^6, A^8 (as needed), of the scaled A for m = 13.
+        let mut pw = [Self::zero(), Self::zero(), Self::zero(), Self::zero()];
+        let mut inner = Self::zero();
+        if nrm <= THETA[3] {
+            let (k, b): (usize, &[f64]) = if nrm <= THETA[0] {
+                (1, &B3)
+            } else if nrm <= THETA[1] {
+                (2, &B5)
+            } else if nrm <= THETA[2] {
+                (3, &B7)
+            } else {
+                (4, &B9)
+            };
+            self.mul_into(self, &mut pw[0]);
+            let [p2, p4, p6, p8] = &mut pw;
+            if k >= 2 {
+                p2.mul_into(p2, p4);
+            }
+            if k >= 3 {
+                p4.mul_into(p2, p6);
+            }
+            if k >= 4 {
+                p4.mul_into(p4, p8);
+            }
+            let ms = [&*p2, &*p4, &*p6, &*p8];
+            let cu: [f64; 4] = std::array::from_fn(|i| b.get(2 * i + 3).copied().unwrap_or(0.0));
+            let cv: [f64; 4] = std::array::from_fn(|i| b.get(2 * i + 2).copied().unwrap_or(0.0));
+            Self::combine_into(&ms[..k], &cu[..k], b[1], &mut inner);
+            Self::combine_into(&ms[..k], &cv[..k], b[0], &mut v);
+            self.mul_into(&inner, &mut u);
         } else {
-            const B: [f64; 14] = [
-                64764752532480000.0,
-                32382376266240000.0,
-                7771770303897600.0,
-                1187353796428800.0,
-                129060195264000.0,
-                10559470521600.0,
-                670442572800.0,
-                33522128640.0,
-                1323241920.0,
-                40840800.0,
-                960960.0,
-                16380.0,
-                182.0,
-                1.0,
-            ];
-            let squarings = (nrm / THETA[4]).log2().ceil().max(0.0) as i32;
+            squarings = (nrm / THETA[4]).log2().ceil().max(0.0) as i32;
+            let mut a = *self;
             let sc = 0.5_f64.powi(squarings);
-            let a = Self::combine(&[(sc, self)], 0.0);
-            let a2 = Self::combine(&[(sc * sc, &a2)], 0.0);
-            let a4 = a2.mul(&a2);
-            let a6 = a4.mul(&a2);
-            let p = [&a2, &a4, &a6];
-            let (iu, iv) = Self::combine2(&p, &[B[9], B[11], B[13]], 0.0, &[B[8], B[10], B[12]], 0.0);
-            let (iu, iv) = (a6.mul(&iu), a6.mul(&iv));
-            let p = [&a2, &a4, &a6, &iu];
-            let (ui, _) = Self::combine2(&p, &[B[3], B[5], B[7], 1.0], B[1], &[0.0; 4], 0.0);
-            let p = [&a2, &a4, &a6, &iv];
-            let (v, _) = Self::combine2(&p, &[B[2], B[4], B[6], 1.0], B[0], &[0.0; 4], 0.0);
-            (a.mul(&ui), v, squarings)
-        };
-        let (p, q) = Self::minus_plus(&v, &u);
-        let mut r = Self::solve(&p, &q);
+            a.b.iter_mut().flatten().flatten().for_each(|x| *x *= sc);
+            a.mul_into(&a, &mut pw[0]);
+            let [p2, p4, p6, w] = &mut pw;
+            p2.mul_into(p2, p4);
+            p4.mul_into(p2, p6);
+            let b = &B13;
+            // U = A (A^6 (b13 A^6 + b11 A^4 + b9 A^2) + b7 A^6 + b5 A^4 + b3 A^2 + b1 I), V alike.
+            let (mut iu, mut iv) = (Self::zero(), Self::zero());
+            Self::combine_into(&[&*p2, &*p4, &*p6], &[b[9], b[11], b[13]], 0.0, &mut iu);
+            Self::combine_into(&[&*p2, &*p4, &*p6], &[b[8], b[10], b[12]], 0.0, &mut iv);
+            p6.mul_into(&iu, w);
+            Self::combine_into(&[&*p2, &*p4, &*p6, &*w], &[b[3], b[5], b[7], 1.0], b[1], &mut inner);
+            a.mul_into(&inner, &mut u);
+            p6.mul_into(&iv, w);
+            Self::combine_into(&[&*p2, &*p4, &*p6, &*w], &[b[2], b[4], b[6], 1.0], b[0], &mut v);
+        }
+        Self::minus_plus(&mut v, &mut u);
+        let mut r = Self::solve(&v, &u);
         for _ in 0..squarings {
             r = r.mul(&r);
         }

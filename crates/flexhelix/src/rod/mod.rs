@@ -52,8 +52,12 @@ type State = [f64; NX];
 type Loads = [f64; 12];
 /// Gauss-Legendre points per sub-piece for loads given as functions of s.
 const GAUSS_POINTS: usize = 10;
-/// Longest exact propagation step, in units of R.
-const MAX_STEP_RADII: f64 = 4.0;
+/// Longest exact propagation step, in units of R. exp(G h) grows only polynomially in h (the
+/// spectrum of G is 0, +-i sin(alpha) in these units) and the scaled Pade exponential stays
+/// accurate: against the closed forms up to L/R = 1e5, steps of 4 R to 64 R give the same
+/// errors (tests/rod_fast_oracle.rs, docs/performance.md); 16 R costs two more squarings than 4 R
+/// and a quarter of the steps.
+const MAX_STEP_RADII: f64 = 16.0;
 
 /// Invalid rod parameters or loads.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -119,7 +123,7 @@ impl LinearRod {
     ) -> Result<RodSolution, RodError> {
         loading.validate()?;
         let sys = System::new(helix, self, loading);
-        let (pieces, loads) = mesh(helix, loading, grid.max(1));
+        let Mesh { pieces, loads, single_grid } = mesh(helix, loading, grid.max(1));
         let mut cache = ExpCache::default();
         let l = helix.length();
         let (f_end, m_end) = loading.end.at_tip(helix);
@@ -194,7 +198,7 @@ impl LinearRod {
         end[..6].copy_from_slice(&end_fm);
         end[6..].copy_from_slice(&jd);
         let uniform = pieces.iter().all(|p| p.h.to_bits() == pieces[0].h.to_bits());
-        Ok(RodSolution { helix: *helix, rod: *self, sys, pieces, uniform, loads, starts, end })
+        Ok(RodSolution { helix: *helix, rod: *self, sys, pieces, uniform, single_grid, loads, starts, end })
     }
 }
 
@@ -586,12 +590,20 @@ fn gcd(mut a: u128, mut b: u128) -> u128 {
     a
 }
 
+/// Pieces of constant load and their loads (indexed by `Piece::load`).
+struct Mesh {
+    pieces: Vec<Piece>,
+    loads: Vec<[Vec3; 4]>,
+    /// Some(g) when the only cuts are k L / g: piece k n_sub starts at exactly L (k / g).
+    single_grid: Option<usize>,
+}
+
 /// Pieces of constant load with their loads ([K_lab, N_lab] lab components and
 /// [K_frame, N_frame] in (n, w, z) components; SI). Cuts are the points k L / g for every
 /// piecewise profile of g segments and for g = `grid`, as exact fractions; each interval is split
 /// into equal steps of at most MAX_STEP_RADII R (loads that are functions of s also need panels
 /// of at most 1/16 turn and L/32 for the quadrature).
-fn mesh(helix: &Helix, loading: &Loading, grid: usize) -> (Vec<Piece>, Vec<[Vec3; 4]>) {
+fn mesh(helix: &Helix, loading: &Loading, grid: usize) -> Mesh {
     let l = helix.length();
     let all = || loading.force_densities.iter().chain(&loading.torque_densities);
     let mut grids = vec![grid as u64];
@@ -715,7 +727,8 @@ fn mesh(helix: &Helix, loading: &Loading, grid: usize) -> (Vec<Piece>, Vec<[Vec3
             interval(w[0], w[1]);
         }
     }
-    (pieces, loads)
+    let single_grid = cuts.is_empty().then_some(grid);
+    Mesh { pieces, loads, single_grid }
 }
 
 /// Nodes and weights of n-point Gauss-Legendre quadrature on [-1, 1].
@@ -768,6 +781,8 @@ pub struct RodSolution {
     pieces: Vec<Piece>,
     /// All pieces have the same length.
     uniform: bool,
+    /// See [`Mesh::single_grid`].
+    single_grid: Option<usize>,
     loads: Vec<[Vec3; 4]>,
     /// Internal state at each piece start.
     starts: Vec<State>,
@@ -870,6 +885,17 @@ impl RodSolution {
     fn walk(&self, n: usize, mut f: impl FnMut(f64, &State)) {
         let n = n.max(1);
         let l = self.helix.length();
+        if let Some(g) = self.single_grid
+            && g % n == 0
+        {
+            // Every point is a piece start (same fraction of L, same bits).
+            let per = self.pieces.len() / n;
+            for k in 0..n {
+                f(self.pieces[k * per].s0, &self.starts[k * per]);
+            }
+            f(l, &self.end);
+            return;
+        }
         let step = l / n as f64;
         let mut cache = ExpCache::default();
         let mut prev: Option<(usize, f64, State)> = None;
@@ -971,9 +997,10 @@ mod tests {
         let h = Helix::with_turns(0.22e-6, 2.4e-6, 4.0, 0.01e-6).unwrap();
         let load = Loading::new().with_force_density(Distributed::constant(Basis::Frame, [0.0, 1.0, 0.0]));
         for grid in [1, 7, 64] {
-            let (pieces, loads) = mesh(&h, &load, grid);
-            assert_eq!(loads.len(), 1);
-            assert!(pieces.len() % grid == 0 && pieces.len() >= 13);
+            let Mesh { pieces, loads, single_grid } = mesh(&h, &load, grid);
+            assert_eq!((loads.len(), single_grid), (1, Some(grid)));
+            let fewest = (h.length() / (MAX_STEP_RADII * h.radius())).ceil() as usize;
+            assert!(pieces.len() % grid == 0 && pieces.len() >= fewest);
             assert!(pieces.iter().all(|p| p.h.to_bits() == pieces[0].h.to_bits()));
             assert!(pieces[0].h <= MAX_STEP_RADII * h.radius());
             assert_eq!((pieces[0].s0, pieces.last().unwrap().s1), (0.0, h.length()));
@@ -981,11 +1008,12 @@ mod tests {
                 assert_eq!(w[0].s1, w[1].s0);
             }
         }
-        // 40 and 16 segments: cuts at multiples of L/80, three step lengths, one load per interval.
+        // 40 and 16 segments: cuts at multiples of L/80, two step lengths, one load per interval.
         let lp = Loading::new()
             .with_force_density(Distributed::piecewise(Basis::Lab, vec![[1.0, 0.0, 0.0]; 40]))
             .with_torque_density(Distributed::piecewise(Basis::Frame, vec![[0.0, 1.0, 0.0]; 16]));
-        let (pieces, loads) = mesh(&h, &lp, 1);
+        let Mesh { pieces, loads, single_grid } = mesh(&h, &lp, 1);
+        assert_eq!(single_grid, None);
         let mut hs: Vec<u64> = pieces.iter().map(|p| p.h.to_bits()).collect();
         hs.sort_unstable();
         hs.dedup();
@@ -995,7 +1023,7 @@ mod tests {
         let lp =
             Loading::new().with_force_density(Distributed::piecewise(Basis::Lab, vec![[1.0, 0.0, 0.0]; 8]));
         for grid in [1, 8] {
-            let (pieces, loads) = mesh(&h, &lp, grid);
+            let Mesh { pieces, loads, .. } = mesh(&h, &lp, grid);
             assert_eq!(loads.len(), 8);
             assert_eq!(pieces.last().unwrap().load, 7);
         }
