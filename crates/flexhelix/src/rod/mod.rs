@@ -159,7 +159,7 @@ impl LinearRod {
             let e = &cache.props[ie];
             if sys.rotating || key != Some((p.load, ie)) {
                 let lv = sys.load_state_at(&loads[p.load], phase(i + 1));
-                resp = e.apply::<12, NX, 0>(&lv, [0.0; 6]);
+                resp = e.load_response::<0>(&lv, &sys.active);
                 key = Some((p.load, ie));
             }
             let mut y = [0.0; NX];
@@ -184,7 +184,7 @@ impl LinearRod {
             let e = &cache.props[ie];
             if sys.rotating || key != Some((p.load, ie)) {
                 let lv = sys.load_state_at(&loads[p.load], phase(i));
-                resp = e.apply::<12, NX, 6>(&lv, [0.0; 6]);
+                resp = e.load_response::<6>(&lv, &sys.active);
                 key = Some((p.load, ie));
             }
             let mut y = [0.0; NX];
@@ -262,6 +262,26 @@ struct Prop {
 impl Prop {
     fn zero() -> Self {
         Prop { mt: [[0.0; NX]; NC] }
+    }
+
+    /// Rows R0..R0 + 6 of the load columns times the load slots, over the active slots only.
+    #[inline(always)]
+    fn load_response<const R0: usize>(&self, lv: &Loads, active: &[bool; 4]) -> [f64; 6] {
+        let part = |k: usize| -> [f64; 3] { [lv[3 * k], lv[3 * k + 1], lv[3 * k + 2]] };
+        let mut r = [0.0; 6];
+        if active[0] {
+            r = self.apply::<3, NX, R0>(&part(0), r);
+        }
+        if active[1] {
+            r = self.apply::<3, { NX + 3 }, R0>(&part(1), r);
+        }
+        if active[2] {
+            r = self.apply::<3, { NX + 6 }, R0>(&part(2), r);
+        }
+        if active[3] {
+            r = self.apply::<3, { NX + 9 }, R0>(&part(3), r);
+        }
+        r
     }
 
     /// init + (rows R0..R0 + 6, columns C0..C0 + N) x.
@@ -825,9 +845,9 @@ impl RodSolution {
         let e = &cache.props[ie];
         let lv = self.sys.load_state(&self.loads[self.pieces[i].load], from);
         let mut y = [0.0; NX];
-        let r = e.apply::<12, NX, 0>(&lv, [0.0; 6]);
+        let r = e.load_response::<0>(&lv, &self.sys.active);
         y[..6].copy_from_slice(&e.apply::<12, 0, 0>(x, r));
-        let r = e.apply::<12, NX, 6>(&lv, [0.0; 6]);
+        let r = e.load_response::<6>(&lv, &self.sys.active);
         y[6..].copy_from_slice(&e.apply::<12, 0, 6>(x, r));
         // Loads were checked finite on the way out; the same evaluations cannot fail now.
         let mut z = y;
