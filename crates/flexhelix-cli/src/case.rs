@@ -872,6 +872,16 @@ impl<'a> Table<'a> {
 /// Parses and validates a case file. `base_dir` is the case file's directory (relative
 /// polyline paths are resolved against it).
 pub fn parse_case(text: &str, base_dir: &Path) -> Result<Case, CaseError> {
+    parse_case_with(text, base_dir, &|p: &Path| std::fs::read_to_string(p))
+}
+
+/// [`parse_case`] with the polyline file read by `read_file` (given the resolved path) instead
+/// of the file system, e.g. from memory when fuzzing.
+pub fn parse_case_with(
+    text: &str,
+    base_dir: &Path,
+    read_file: &dyn Fn(&Path) -> std::io::Result<String>,
+) -> Result<Case, CaseError> {
     let (raw, keys) = deserialize_raw(text)?;
     fn table<'a>(
         name: &'static str,
@@ -894,7 +904,7 @@ pub fn parse_case(text: &str, base_dir: &Path) -> Result<Case, CaseError> {
     let lod = table("load", raw.load.as_ref().map(|t| t.get_ref().entries()), text, &keys);
     let hyd = table("hydrodynamics", raw.hydrodynamics.as_ref().map(|t| t.get_ref().entries()), text, &keys);
 
-    let filament = parse_filament(&fil, base_dir)?;
+    let filament = parse_filament(&fil, base_dir, read_file)?;
 
     let bending_stiffness = ela
         .require("bending_stiffness", "the bending stiffness A is required")?
@@ -930,7 +940,11 @@ pub fn parse_case(text: &str, base_dir: &Path) -> Result<Case, CaseError> {
     })
 }
 
-fn parse_filament(t: &Table<'_>, base_dir: &Path) -> Result<Filament, CaseError> {
+fn parse_filament(
+    t: &Table<'_>,
+    base_dir: &Path,
+    read_file: &dyn Fn(&Path) -> std::io::Result<String>,
+) -> Result<Filament, CaseError> {
     let (shape, defaulted) = match t.get("shape") {
         Some(e) => (e.choice(SHAPES)?, false),
         None => ("helix", true),
@@ -993,7 +1007,9 @@ fn parse_filament(t: &Table<'_>, base_dir: &Path) -> Result<Filament, CaseError>
                 None => false,
             };
             let path = base_dir.join(&file);
-            let points = read_polyline(&path)?;
+            let text = read_file(&path)
+                .map_err(|e| CaseError::PolylineFile { path: path.clone(), message: e.to_string() })?;
+            let points = parse_polyline(&text, &path)?;
             if closed {
                 let written = t.get("closed").map_or("true", |e| e.written);
                 let bad = |msg: String| CaseError::InvalidValue {
@@ -1189,6 +1205,11 @@ fn record_line(text: &str, b: usize) -> u64 {
 pub fn read_polyline(path: &Path) -> Result<Vec<[f64; 3]>, CaseError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CaseError::PolylineFile { path: path.to_path_buf(), message: e.to_string() })?;
+    parse_polyline(&text, path)
+}
+
+/// [`read_polyline`] on the text of the file; `path` only names it in errors.
+pub fn parse_polyline(text: &str, path: &Path) -> Result<Vec<[f64; 3]>, CaseError> {
     let header_err = |message: String| CaseError::PolylineHeader { path: path.to_path_buf(), message };
     let mut rdr = csv::ReaderBuilder::new()
         .has_headers(true)
@@ -1244,7 +1265,7 @@ pub fn read_polyline(path: &Path) -> Result<Vec<[f64; 3]>, CaseError> {
     for rec in rdr.records() {
         let rec =
             rec.map_err(|e| CaseError::PolylineFile { path: path.to_path_buf(), message: e.to_string() })?;
-        let line = rec.position().map_or(0, |p| record_line(&text, p.byte() as usize));
+        let line = rec.position().map_or(0, |p| record_line(text, p.byte() as usize));
         if rec.iter().all(|f| f.is_empty()) {
             continue;
         }

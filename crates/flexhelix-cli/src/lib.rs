@@ -1,6 +1,7 @@
 //! Library side of the flexhelix command-line tool: case files, commands, output.
 
 pub mod case;
+pub mod fuzz;
 pub mod output;
 pub mod plot;
 pub mod reference;

@@ -113,8 +113,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Solve { case, json, profile, samples } => {
             let c = read_case(&case)?;
-            let problem = solve::problem(&c)?;
-            let sol = problem.solve().map_err(|e| UserError(format!("{}: {e}", case.display())))?;
+            let problem = solve::problem(&c).map_err(|e| UserError(format!("{}: {e}", case.display())))?;
+            let sol =
+                solve::solve_case(&c, &problem).map_err(|e| UserError(format!("{}: {e}", case.display())))?;
             let report = solve::report(&c, &problem, &sol);
             solve::check_finite(&report)?;
             if let Some(path) = profile {

@@ -2,7 +2,11 @@
 
 use crate::case::{self, Case, Filament, HelixExtent, Load};
 use crate::output::{UserError, si, sig, vec};
-use flexhelix::{Helix, LineOfAction, LinearRod, LoadCase, Model, Problem, RftLambda, Solution};
+use flexhelix::sbt::SbtError;
+use flexhelix::{
+    GeometryError, Helix, LineOfAction, LinearRod, LoadCase, Model, Problem, ProblemError, RftLambda,
+    Solution,
+};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -52,7 +56,25 @@ pub fn helix(case: &Case) -> Result<Helix, UserError> {
             HelixExtent::Turns(n) => Helix::with_turns(*radius, *pitch, *n, *filament_radius),
             HelixExtent::Length(l) => Helix::new(*radius, *pitch, *l, *filament_radius),
         }
-        .map_err(|e| UserError(format!("[filament] {e}"))),
+        .map_err(|e| {
+            UserError(match e {
+                GeometryError::Overlap { .. } => format!(
+                    "filament.pitch = {pitch:e} m with filament.filament_radius = {filament_radius:e} m: {e}"
+                ),
+                GeometryError::NotPositive { name: "length", value } => match extent {
+                    HelixExtent::Turns(n) => format!(
+                        "filament.turns = {n:e}: the contour length L = turns x (length of one turn) = \
+                         {value:e} m must be positive and finite; give a smaller or larger number of turns"
+                    ),
+                    HelixExtent::Length(_) => format!("[filament] {e}"),
+                },
+                GeometryError::TooThick { filament_radius, radius } => format!(
+                    "filament.filament_radius = {filament_radius:e} m is not smaller than filament.radius = \
+                     {radius:e} m: the filament must be thinner than the coil (a < R)"
+                ),
+                e => format!("[filament] {e}"),
+            })
+        }),
         other => Err(UserError(format!(
             "filament.shape = \"{}\": the rod solver handles helices only; use `flexhelix resistance` for other shapes",
             other.shape_name()
@@ -96,6 +118,45 @@ pub fn problem(case: &Case) -> Result<Problem, UserError> {
         },
     };
     Ok(Problem { helix, rod, viscosity: case.viscosity, load, model, rft_lambda })
+}
+
+/// Solve `p` (built from `case` by [`problem`]), with errors that name the case-file keys.
+pub fn solve_case(case: &Case, p: &Problem) -> Result<Solution, UserError> {
+    if case.hydrodynamics.model == case::Model::Sbt && case.load.is_hydrodynamic() {
+        let shape = flexhelix::sbt::Shape::Helix {
+            helix: p.helix,
+            discretisation: flexhelix::sbt::CurveDiscretisation::Tangent,
+        };
+        crate::resistance::check_sbt_scale(&shape, p.helix.filament_radius())?;
+    }
+    p.solve().map_err(|e| UserError(problem_error(case, &e)))
+}
+
+/// The message of a library error, naming the case-file key it is about where there is one.
+pub fn problem_error(case: &Case, e: &ProblemError) -> String {
+    match e {
+        ProblemError::Sbt(SbtError::SegmentsOutOfRange { n, min, max, reason }) => {
+            match case.hydrodynamics.segments {
+                Some(_) => format!(
+                    "hydrodynamics.segments = {n}: outside the allowed range {min}..={max} for this helix and \
+                     filament_radius ({reason})"
+                ),
+                None => format!("hydrodynamics.model = \"sbt\": {e}"),
+            }
+        }
+        ProblemError::Sbt(SbtError::NoStableSegmentCount { reason }) => format!(
+            "hydrodynamics.model = \"sbt\": no segment count is stable for this helix ({reason}); use a \
+             thinner filament_radius or model = \"rft\""
+        ),
+        ProblemError::TooLong { .. } => match &case.filament {
+            Filament::Helix { extent: HelixExtent::Turns(n), .. } => format!("filament.turns = {n}: {e}"),
+            Filament::Helix { extent: HelixExtent::Length(l), .. } => {
+                format!("filament.length = {l:e} m: {e}")
+            }
+            _ => e.to_string(),
+        },
+        e => e.to_string(),
+    }
 }
 
 /// Points averaged around the circumference for `collocation = "averaged"`.

@@ -104,8 +104,12 @@ pub fn parse_observation(
             Ok(Observation::Extension(positive("--extension", t, v)?))
         }
         (None, Some(t)) => {
-            let (dim, _) = slope_dimension(load)?;
-            let v = parse_as(t, dim).map_err(|e| UserError(format!("--slope: {e}")))?;
+            let (dim, unit) = slope_dimension(load)?;
+            let v = parse_as(t, dim).map_err(|e| {
+                UserError(format!(
+                    "--slope: {e} (for this load the slope is an extension per unit load, in {unit})"
+                ))
+            })?;
             Ok(Observation::Slope(positive("--slope", t, v)?))
         }
         _ => Err(UserError("give exactly one of --extension and --slope".into())),
@@ -143,10 +147,16 @@ pub fn stiffness_for(
     let ratio = problem.rod.twist_stiffness() / a0;
     // dz ~ 1/A at fixed C/A.
     let a = a0 * dz0.abs() / target;
-    let rod = LinearRod::new(a, ratio * a).map_err(|e| {
-        UserError(format!("the observation gives a bending stiffness outside the allowed range: {e}"))
+    let rod = LinearRod::new(a, ratio * a).map_err(|_| {
+        UserError(format!(
+            "the observed |dz(L)| = {target:e} m needs a bending stiffness A = A_case |dz_case| / |dz| = {a:e} N m^2 \
+             (C = {:e} N m^2), which is not a positive finite number: the observation is out of range for this case",
+            ratio * a
+        ))
     })?;
-    let sol = Problem { rod, ..*problem }.solve()?;
+    let sol = Problem { rod, ..*problem }
+        .solve()
+        .map_err(|e| UserError(format!("solving at the bending stiffness A = {a:e} N m^2: {e}")))?;
     let rel = (sol.extension.dz.abs() - target).abs() / target;
     anyhow::ensure!(
         rel < 1e-8,
@@ -239,7 +249,7 @@ pub fn summary(c: &Case, r: &StiffnessReport) -> String {
 /// Run `flexhelix stiffness`.
 pub fn run(args: &StiffnessArgs) -> anyhow::Result<()> {
     let c = read_case(&args.case)?;
-    let problem = solve::problem(&c)?;
+    let problem = solve::problem(&c).map_err(|e| UserError(format!("{}: {e}", args.case.display())))?;
     let obs = parse_observation(args.extension.as_deref(), args.slope.as_deref(), &problem.load)?;
     let r = report(&c, &problem, obs).map_err(|e| {
         if e.downcast_ref::<UserError>().is_some() {

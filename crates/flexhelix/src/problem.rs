@@ -78,6 +78,15 @@ pub struct Problem {
     pub rft_lambda: RftLambda,
 }
 
+/// Longest helix the rod solve accepts, in helix radii: its time and memory grow as L/R (exact
+/// steps of at most 4R), about 0.4 s and 90 MB at the limit; accuracy is validated to L/R = 1e5.
+pub const MAX_LENGTH_OVER_RADIUS: f64 = 1e6;
+
+/// Widest twist-to-bending stiffness ratio C/A (and A/C) the rod solve accepts: its propagator
+/// contains A/C, and an overflowing A/C made the matrix exponential square 2^31 times. Real
+/// filaments have C/A = 1/(1 + nu) ~ 0.7, flagella up to ~25.
+pub const MAX_STIFFNESS_RATIO: f64 = 1e6;
+
 /// Errors of a problem as a whole.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ProblemError {
@@ -95,6 +104,24 @@ pub enum ProblemError {
     Rod(#[from] RodError),
     #[error("slender-body theory: {0}")]
     Sbt(#[from] SbtError),
+    #[error(
+        "the helix is {length_over_radius:.3e} radii long (L = {length:e} m, R = {radius:e} m); at most \
+         {MAX_LENGTH_OVER_RADIUS:e} are supported, since the rod solve takes time and memory \
+         proportional to L/R: reduce turns or length"
+    )]
+    TooLong { length_over_radius: f64, length: f64, radius: f64 },
+    #[error(
+        "twist_stiffness / bending_stiffness = C/A = {ratio:e} (A = {bending:e} N m^2, C = {twist:e} N m^2) \
+         is outside [1/{MAX_STIFFNESS_RATIO:e}, {MAX_STIFFNESS_RATIO:e}]; real filaments have C/A of order 1"
+    )]
+    StiffnessRatio { ratio: f64, bending: f64, twist: f64 },
+    /// A result overflowed f64: the load is absurdly large for the stiffness (or the geometry
+    /// extreme); never returned as NaN or inf.
+    #[error(
+        "{what} = {value:e} is not finite: the inputs overflow double precision (small parameter \
+         {small_parameter:e}, where linear theory needs << 1); reduce the load or increase the stiffness"
+    )]
+    NonFiniteResult { what: &'static str, value: f64, small_parameter: f64 },
 }
 
 /// A warning that the inputs are near or outside the theory's domain.
@@ -227,6 +254,21 @@ impl Problem {
         })
     }
 
+    /// Inputs the rod solve cannot take although each is valid on its own.
+    fn check_inputs(&self) -> Result<(), ProblemError> {
+        let (bending, twist) = (self.rod.bending_stiffness(), self.rod.twist_stiffness());
+        let ratio = twist / bending;
+        if !(ratio <= MAX_STIFFNESS_RATIO && ratio >= 1.0 / MAX_STIFFNESS_RATIO) {
+            return Err(ProblemError::StiffnessRatio { ratio, bending, twist });
+        }
+        let (length, radius) = (self.helix.length(), self.helix.radius());
+        let length_over_radius = length / radius;
+        if length_over_radius > MAX_LENGTH_OVER_RADIUS {
+            return Err(ProblemError::TooLong { length_over_radius, length, radius });
+        }
+        Ok(())
+    }
+
     fn viscosity(&self) -> Result<f64, ProblemError> {
         let name = match self.load {
             LoadCase::AxialFlow { .. } => "axial-flow",
@@ -245,6 +287,7 @@ impl Problem {
     /// Solve with the given distributed hydrodynamic loads replaced by `hydro` (e.g. slender-body
     /// force densities), or with this problem's own RFT loads when `hydro` is None.
     pub fn solve_with(&self, hydro: Option<Distributed>) -> Result<Solution, ProblemError> {
+        self.check_inputs()?;
         let loading = match (hydro, self.load.is_hydrodynamic()) {
             (Some(k), true) => Loading::new().with_force_density(k),
             _ => self.loading()?,
@@ -274,6 +317,19 @@ impl Problem {
         }
         let (max_rotation, max_disp) = rod.max_deflection(64);
         let max_displacement_over_length = max_disp / l;
+        let base = rod.state(0.0);
+        let results = [("dz(L)", dz), ("f", f), ("small parameter", small_parameter)]
+            .into_iter()
+            .chain([("max |theta|", max_rotation), ("max |dr|", max_disp)])
+            .chain(base.force.map(|v| ("F(0)", v)))
+            .chain(base.moment.map(|v| ("M(0)", v)))
+            .chain(hydrodynamic_force.map(|v| ("hydrodynamic force", v)))
+            .chain(hydrodynamic_torque.map(|v| ("hydrodynamic torque", v)));
+        for (what, value) in results {
+            if !value.is_finite() {
+                return Err(ProblemError::NonFiniteResult { what, value, small_parameter });
+            }
+        }
         if max_rotation > 0.1 || max_displacement_over_length > 0.1 {
             warnings.push(Warning::LargeDeflection { max_rotation, max_displacement_over_length });
         }
@@ -305,6 +361,7 @@ impl Problem {
     pub fn solve(&self) -> Result<Solution, ProblemError> {
         match self.model {
             Model::Sbt { segments, collocation } if self.load.is_hydrodynamic() => {
+                self.check_inputs()?;
                 let (k, n) = self.sbt_force_density(segments, collocation)?;
                 let mut sol = self.solve_with(Some(k))?;
                 sol.segments = Some(n);
@@ -411,6 +468,70 @@ mod tests {
         assert_relative_eq!(sol.extension.f, f1, max_relative = 1e-12);
         let r = Problem { load: LoadCase::Rotation { angular_velocity: -7.0 }, ..p };
         assert_relative_eq!(r.solve().unwrap().extension.f, f1, max_relative = 1e-12);
+    }
+
+    #[test]
+    fn overflowing_results_are_an_error_not_nan() {
+        // Found by fuzzing: chi_a E^2 = 5e97 N on A = 1e-240 N m^2 overflowed to NaN.
+        let p = Problem {
+            helix: Helix::with_turns(0.52e-6, 2.4e-6, 4.0, 0.01e-6).unwrap(),
+            rod: LinearRod::isotropic(1e-240).unwrap(),
+            viscosity: None,
+            load: LoadCase::Field {
+                field: 1e61,
+                susceptibility_anisotropy: 5e-25,
+                direction: [0.0, 0.0, 1.0],
+            },
+            model: Model::Rft,
+            rft_lambda: RftLambda::Turn,
+        };
+        let e = p.solve().unwrap_err();
+        assert!(matches!(e, ProblemError::NonFiniteResult { .. }), "{e}");
+        assert!(e.to_string().contains("not finite") && e.to_string().contains("stiffness"), "{e}");
+        // The same helix at a sane load solves.
+        let ok = Problem { rod: LinearRod::isotropic(1e-24).unwrap(), ..p };
+        let ok = Problem {
+            load: LoadCase::Field {
+                field: 1e6,
+                susceptibility_anisotropy: 5e-25,
+                direction: [0.0, 0.0, 1.0],
+            },
+            ..ok
+        };
+        assert!(ok.solve().unwrap().extension.dz.is_finite());
+    }
+
+    #[test]
+    fn helices_too_long_for_the_rod_solve_are_refused() {
+        // turns = 1e7 made the rod solve allocate ~8 GB (steps of at most 4R).
+        let p = normal(2.4e-6);
+        let long = Problem { helix: Helix::with_turns(0.22e-6, 2.4e-6, 1e7, 0.01e-6).unwrap(), ..p };
+        let e = long.solve().unwrap_err();
+        assert!(matches!(e, ProblemError::TooLong { .. }), "{e}");
+        assert!(e.to_string().contains("reduce turns or length"), "{e}");
+        let sbt = Problem { model: Model::Sbt { segments: None, collocation: Collocation::Point }, ..long };
+        assert!(matches!(sbt.solve(), Err(ProblemError::TooLong { .. })));
+        // Just inside the limit it solves (L/R = 12.6 per turn here).
+        let turns = 0.99 * MAX_LENGTH_OVER_RADIUS / (p.helix.length() / p.helix.radius() / 4.0);
+        let ok = Problem { helix: Helix::with_turns(0.22e-6, 2.4e-6, turns, 0.01e-6).unwrap(), ..p };
+        assert!(ok.solve().unwrap().extension.dz.is_finite());
+    }
+
+    #[test]
+    fn extreme_stiffness_ratios_are_refused() {
+        // Found by the mutated-case test: A = 1e308, C = 4.7e-4 N m^2 gave A/C = inf and the
+        // matrix exponential squared i32::MAX times (a hang).
+        let p = normal(2.4e-6);
+        for (a, c) in [(1e308, 4.7e-4), (1e-24, 1e-31), (1e-24, 1e-17)] {
+            let q = Problem { rod: LinearRod::new(a, c).unwrap(), ..p };
+            let e = q.solve().unwrap_err();
+            assert!(matches!(e, ProblemError::StiffnessRatio { .. }), "{e}");
+            assert!(e.to_string().contains("C/A ="), "{e}");
+        }
+        for ratio in [1e-6, 1e6] {
+            let q = Problem { rod: LinearRod::new(1e-22, ratio * 1e-22).unwrap(), ..p };
+            assert!(q.solve().unwrap().extension.dz.is_finite(), "{ratio}");
+        }
     }
 
     #[test]
