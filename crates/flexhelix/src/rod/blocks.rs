@@ -465,7 +465,7 @@ mod tests {
         let (a, b) = (dense::<4, 10, 12>(&inv), dense::<4, 10, 12>(&neg.expm()));
         for i in 0..9 {
             for j in 0..9 {
-                assert!((a[i][j] - b[i][j]).abs() < 1e-14 * (1.0 + b[i][j].abs()), "({i},{j})");
+                assert!((a[i][j] - b[i][j]).abs() < 5e-15 * (1.0 + b[i][j].abs()), "({i},{j})");
             }
         }
     }
@@ -477,7 +477,7 @@ mod tests {
         let bb = dense::<4, 10, 12>(&b);
         for i in 0..12 {
             for j in 0..12 {
-                assert!((aa[i][j] - bb[i][j]).abs() < 1e-13 * (1.0 + bb[i][j].abs()));
+                assert!((aa[i][j] - bb[i][j]).abs() < 5e-15 * (1.0 + bb[i][j].abs()));
             }
         }
     }

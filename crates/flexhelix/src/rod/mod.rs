@@ -103,7 +103,7 @@ impl LinearRod {
     }
 
     /// The same problem by the reference propagator ([`reference`]): an independent and about
-    /// 100 times slower implementation, kept as the oracle of [`LinearRod::solve`].
+    /// 50 times slower implementation, kept as the oracle of [`LinearRod::solve`].
     pub fn solve_reference(
         &self,
         helix: &Helix,

@@ -5,7 +5,7 @@
 //! components (n, b, t), propagated by a dense [13/13] Pade exponential (crate::expm) of G h in
 //! steps of at most 4 R, cached by h. (F, M) are integrated backward from the free end, (J, D, Z)
 //! forward from the clamp. Z = z . dr duplicates the z component of D so that a nearly straight
-//! helix keeps dz(L) to full relative precision. About 100 times slower than the fast solver.
+//! helix keeps dz(L) to full relative precision. About 50 times slower than the fast solver.
 
 use super::{LinearRod, RodError, RodState, gauss_legendre};
 use crate::expm::{Square, expm, mul_vec};
