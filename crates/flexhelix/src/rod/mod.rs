@@ -33,7 +33,7 @@
 //! of G is of order one (SI entries span 1/A ~ 1e24 to sigma ~ 1e6, which would wreck the
 //! scaling and squaring of the exponential).
 //!
-//! [`reference`] keeps the original formulation (25 frame components, dense Pade) as an oracle.
+//! [`reference`](mod@reference) keeps the original formulation (25 frame components, dense Pade) as an oracle.
 
 mod blocks;
 pub mod reference;
@@ -102,7 +102,7 @@ impl LinearRod {
         self.solve_with_grid(helix, loading, 1)
     }
 
-    /// The same problem by the reference propagator ([`reference`]): an independent and about
+    /// The same problem by the reference propagator ([`reference`](mod@reference)): an independent and about
     /// 50 times slower implementation, kept as the oracle of [`LinearRod::solve`].
     pub fn solve_reference(
         &self,
