@@ -9,7 +9,8 @@
 //! [`MAX_FUZZ_SEGMENTS`] is not solved; an N outside the stable range is still passed on,
 //! because the library refuses it before assembling anything. A helix longer than
 //! [`MAX_FUZZ_LENGTH_OVER_RADIUS`] radii (and inside the library's own limit) is not solved
-//! either: the rod solve takes about 50 ms per 1e5 radii. Everything else is solved.
+//! either: the rod solve takes about 5 ms per 1e4 radii, 100 ms for a field load across the axis
+//! (loads that vary along s need quadrature). Everything else is solved.
 
 use crate::case::{self, Case, Filament, Model};
 use crate::solve::{self, SolveReport};
@@ -22,7 +23,7 @@ use std::path::Path;
 pub const MAX_FUZZ_SEGMENTS: usize = 120;
 
 /// Longest helix, in radii, solved by [`case_and_solve`].
-pub const MAX_FUZZ_LENGTH_OVER_RADIUS: f64 = 1e5;
+pub const MAX_FUZZ_LENGTH_OVER_RADIUS: f64 = 1e4;
 
 /// Samples of the profile CSV written by [`case_and_solve`].
 pub const FUZZ_PROFILE_SAMPLES: usize = 16;

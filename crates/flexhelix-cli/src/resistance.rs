@@ -105,7 +105,8 @@ pub fn check_sbt_scale(shape: &Shape, a: f64) -> Result<(), UserError> {
 /// Sharpest turn between consecutive polyline edges, degrees.
 pub const MAX_POLYLINE_TURN_DEG: f64 = 135.0;
 
-/// A polyline the slender-body solver can take: finite edge lengths, no turn sharper than
+/// A polyline the slender-body solver can take: finite edge lengths of at least H_MIN_OVER_A a
+/// (the stability limit; the library checks only the total length), no turn sharper than
 /// [`MAX_POLYLINE_TURN_DEG`] and no two non-adjacent edges closer than the filament diameter 2a.
 ///
 /// A collocation point lies at distance a from its own segment, so with non-adjacent edges at
@@ -121,12 +122,20 @@ pub fn check_polyline(points: &[[f64; 3]], closed: bool, a: f64) -> Result<(), U
     for i in 0..m {
         let (p, q) = edge(i);
         let l = norm(sub(q, p));
-        if !(l.is_finite() && l > 0.0) {
+        let (from, to) = (i + 1, (i + 1) % n + 1);
+        if !l.is_finite() {
             return Err(UserError(format!(
-                "filament.points: the distance from point {} to point {} is {l:e} m; coordinates must \
-                 stay below about 1e150 m so that lengths are finite",
-                i + 1,
-                (i + 1) % n + 1
+                "filament.points: the distance from point {from} to point {to} is {l:e} m; coordinates \
+                 must stay below about 1e150 m so that lengths are finite"
+            )));
+        }
+        if l < H_MIN_OVER_A * a * (1.0 - 1e-12) {
+            return Err(UserError(format!(
+                "filament.points: the edge from point {from} to point {to} is {:.3} a long ({l:e} m), shorter \
+                 than the slender-body stability limit {H_MIN_OVER_A} a (a = filament.filament_radius = \
+                 {a:e} m); space the points at least {:e} m apart or use a thinner filament",
+                l / a,
+                H_MIN_OVER_A * a
             )));
         }
         dirs.push(scale(1.0 / l, sub(q, p)));
@@ -188,30 +197,13 @@ pub fn segment_distance(p1: [f64; 3], q1: [f64; 3], p2: [f64; 3], q2: [f64; 3]) 
 }
 
 /// Every segment at least H_MIN_OVER_A a long. The library's stable range bounds N by the total
-/// length only, so a short polyline edge (or an edge cut into short pieces) gets through it.
+/// length only, so a polyline edge cut into short pieces gets through it (short edges themselves
+/// are refused by [`check_polyline`]).
 fn check_segment_lengths(case: &Case, problem: &SbtProblem, a: f64) -> Result<(), UserError> {
     let limit = H_MIN_OVER_A * a * (1.0 - 1e-12);
     let h = problem.centreline().min_segment_length();
     if h >= limit {
         return Ok(());
-    }
-    if let Filament::Polyline { points, closed, .. } = &case.filament {
-        let n = points.len();
-        let edges = if *closed { n } else { n - 1 };
-        for i in 0..edges {
-            let l = flexhelix::vec3::norm(flexhelix::vec3::sub(points[(i + 1) % n], points[i]));
-            if l < limit {
-                return Err(UserError(format!(
-                    "filament.points: the edge from point {} to point {} is {:.3} a long, shorter than the \
-                     slender-body stability limit {H_MIN_OVER_A} a (a = filament.filament_radius = {a:e} m); \
-                     space the points at least {:e} m apart or use a thinner filament",
-                    i + 1,
-                    (i + 1) % n + 1,
-                    l / a,
-                    H_MIN_OVER_A * a
-                )));
-            }
-        }
     }
     Err(UserError(format!(
         "the shortest slender-body segment is {:.3} a, below the stability limit {H_MIN_OVER_A} a \

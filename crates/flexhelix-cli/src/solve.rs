@@ -63,8 +63,9 @@ pub fn helix(case: &Case) -> Result<Helix, UserError> {
                 ),
                 GeometryError::NotPositive { name: "length", value } => match extent {
                     HelixExtent::Turns(n) => format!(
-                        "filament.turns = {n:e}: the contour length L = turns x (length of one turn) = \
-                         {value:e} m must be positive and finite; give a smaller or larger number of turns"
+                        "filament.turns = {n:e} with filament.radius = {radius:e} m and filament.pitch = \
+                         {pitch:e} m: the contour length L = turns x sqrt((2 pi R)^2 + P^2) = {value:e} m \
+                         must be positive and finite"
                     ),
                     HelixExtent::Length(_) => format!("[filament] {e}"),
                 },

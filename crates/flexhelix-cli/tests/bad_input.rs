@@ -6,14 +6,20 @@
 //!   as `length`), `LinearRod` stiffness errors, `RftError::NotPositive`, `ProblemError::
 //!   MissingViscosity`, `BadDirection`, `BadMagnitude`, `BadSusceptibility`: the case parser
 //!   refuses the same values first (rows `radius_*`, `pitch_zero`, `turns_*`, `stiffness_*`,
-//!   `viscosity_*`, `direction_*`, `zeta_*`, `no_viscosity_*`).
+//!   `viscosity_*`, `direction_*`, `zeta_*`, `missing_viscosity`).
 //! * `RftError::NotSlender` (ln(lambda/a) <= 0): lambda >= R > a once a < R is enforced.
 //! * `SbtError::BadCollocation`: the CLI always averages over 8 points; `VelocityCount`:
 //!   internal; `SbtError::NotPositive`: a and eta are validated; `TooThick` for a helix:
 //!   a kappa = a sin^2(alpha)/R < 1 once a < R.
 //! * `LoadError::EmptyPiecewise`, `FunctionNotFinite`: built internally; `LoadError::NotFinite`:
 //!   finite inputs give finite loads unless they overflow, which ends in `NonFiniteResult`
-//!   (row `overflow`) or is caught as a non-finite result.
+//!   (row `overflowing_results`).
+//! * `SbtError::Singular` and `SbtError::NonFinite` (of Q): a collocation point on a segment is
+//!   prevented by `resistance::check_polyline` and `check_sbt_scale` (rows `polyline_self_crossing`,
+//!   `polyline_kink`, `sbt_filament_too_thin`); a near miss gives a large but finite Q.
+//! * `SbtError::BadPolyline`: the case parser and the polyline reader refuse too few points,
+//!   `check_polyline` edges shorter than 2.5 a (rows `polyline_one_point`,
+//!   `polyline_closed_two_points`, `polyline_short_edge`, `polyline_tiny_edge`).
 //! * `UserError("give exactly one of --extension and --slope")`: clap refuses both or neither
 //!   first (rows `stiffness_both`, `stiffness_neither`).
 //! * `--out DIR: cannot read directory`: needs a directory without read permission, which root
@@ -554,6 +560,14 @@ fn rows() -> Vec<Row> {
             &["filament.points: the polyline turns by 163.3 deg at point 2", "at most 135 deg"],
         ),
         poly(
+            "polyline_tiny_edge",
+            "x,y,z\n0,0,0\n1e-300,0,0\n1e-5,0,0\n",
+            &[
+                "filament.points: the edge from point 1 to point 2 is 0.000 a long (0e0 m)",
+                "stability limit 2.5 a",
+            ],
+        ),
+        poly(
             "polyline_huge_coordinates",
             "x,y,z\n0,0,0\n1e200,0,0\n",
             &["filament.points: the distance from point 1 to point 2 is inf m", "below about 1e150 m"],
@@ -826,5 +840,69 @@ fn a_failed_profile_leaves_no_file() {
     names.sort();
     assert_eq!(names, ["case.toml", "p.csv"]);
     assert!(Path::new(&target).is_dir());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every domain warning reaches both the human summary (`WARNING: ...`) and the JSON `warnings`.
+#[test]
+fn domain_warnings_reach_the_summary_and_the_json() {
+    let stiff = base("bending_stiffness = \"1e-24 N m^2\"", "bending_stiffness = \"1e-22 N m^2\"");
+    let cases: [(&str, String, &[&str]); 6] = [
+        ("none", stiff.clone(), &[]),
+        (
+            "small_parameter",
+            replace(&stiff, "angular_velocity = \"100 Hz\"", "angular_velocity = \"1e5 rad/s\""),
+            &["small parameter", "not small"],
+        ),
+        ("large_deflection", BASE.into(), &["deflection not small"]),
+        (
+            "not_slender",
+            replace(&stiff, "filament_radius = \"0.01 um\"", "filament_radius = \"0.15 um\""),
+            &["ln(lambda/a)", "too thick"],
+        ),
+        (
+            "rft_close_coil",
+            replace(&stiff, "pitch = \"2.4 um\"", "pitch = \"0.5 um\""),
+            &["close-coiled helix", "use model = \"sbt\""],
+        ),
+        ("short_filament", replace(&stiff, "turns = 4", "turns = 0.05"), &["L/a = 13.8", "L >> a"]),
+    ];
+    let dir = scratch("warnings");
+    for (name, text, needles) in cases {
+        let case = dir.join(format!("{name}.toml"));
+        std::fs::write(&case, &text).unwrap();
+        let human = Command::new(env!("CARGO_BIN_EXE_flexhelix"))
+            .args(["solve", case.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(human.status.success(), "{name}: {}", String::from_utf8_lossy(&human.stderr));
+        let human = String::from_utf8(human.stdout).unwrap();
+        let json = Command::new(env!("CARGO_BIN_EXE_flexhelix"))
+            .args(["solve", case.to_str().unwrap(), "--json"])
+            .output()
+            .unwrap();
+        let j: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+        let warnings: Vec<&str> =
+            j["warnings"].as_array().unwrap().iter().map(|w| w.as_str().unwrap()).collect();
+        let lines: Vec<&str> = human.lines().filter_map(|l| l.strip_prefix("WARNING: ")).collect();
+        assert_eq!(lines, warnings, "{name}: the summary and the JSON list different warnings");
+        if needles.is_empty() {
+            assert!(warnings.is_empty(), "{name}: {warnings:?}");
+        }
+        for n in needles {
+            assert!(warnings.iter().any(|w| w.contains(n)), "{name}: no warning with `{n}` in {warnings:?}");
+        }
+    }
+    // Slender-body theory for the close coil: no RFT warning.
+    let sbt = format!("{}{SBT}segments = 200\n", replace(&stiff, "pitch = \"2.4 um\"", "pitch = \"0.5 um\""));
+    let case = dir.join("sbt.toml");
+    std::fs::write(&case, sbt).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_flexhelix"))
+        .args(["solve", case.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(!j["warnings"].to_string().contains("close-coiled"), "{}", j["warnings"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -135,6 +135,9 @@ pub enum Warning {
     NotSlender { log_lambda_over_a: f64 },
     /// RFT for a close-coiled helix, where it neglects the shielding of one turn by the next.
     RftCloseCoil { pitch_over_circumference: f64 },
+    /// The whole filament is short compared with its thickness: ln(L/a) < 3, so both RFT and SBT
+    /// (asymptotic in a/L) are rough (a fraction of a turn can pass the per-turn NotSlender test).
+    ShortFilament { length_over_radius: f64 },
 }
 
 impl fmt::Display for Warning {
@@ -153,6 +156,11 @@ impl fmt::Display for Warning {
                 f,
                 "ln(lambda/a) = {log_lambda_over_a:.2} < 3: the filament is too thick for the asymptotic \
                  resistive-force coefficients (Eqs. 10-11) to mean much"
+            ),
+            Warning::ShortFilament { length_over_radius } => write!(
+                f,
+                "the filament is only L/a = {length_over_radius:.1} filament radii long (ln(L/a) < 3): \
+                 resistive-force and slender-body theory assume L >> a and are rough here"
             ),
             Warning::RftCloseCoil { pitch_over_circumference } => write!(
                 f,
@@ -258,7 +266,7 @@ impl Problem {
     fn check_inputs(&self) -> Result<(), ProblemError> {
         let (bending, twist) = (self.rod.bending_stiffness(), self.rod.twist_stiffness());
         let ratio = twist / bending;
-        if !(ratio <= MAX_STIFFNESS_RATIO && ratio >= 1.0 / MAX_STIFFNESS_RATIO) {
+        if !(1.0 / MAX_STIFFNESS_RATIO..=MAX_STIFFNESS_RATIO).contains(&ratio) {
             return Err(ProblemError::StiffnessRatio { ratio, bending, twist });
         }
         let (length, radius) = (self.helix.length(), self.helix.radius());
@@ -337,6 +345,10 @@ impl Problem {
             let log = (Rft::lambda(&self.helix, self.rft_lambda) / self.helix.filament_radius()).ln();
             if log < 3.0 {
                 warnings.push(Warning::NotSlender { log_lambda_over_a: log });
+            }
+            let length_over_radius = l / self.helix.filament_radius();
+            if length_over_radius.ln() < 3.0 {
+                warnings.push(Warning::ShortFilament { length_over_radius });
             }
             let ratio = self.helix.pitch().abs() / (2.0 * std::f64::consts::PI * self.helix.radius());
             let rft = matches!(self.model, Model::Rft | Model::RftCoefficients { .. });
@@ -556,6 +568,12 @@ mod tests {
         assert!(close.solve().unwrap().warnings.iter().any(|w| matches!(w, Warning::RftCloseCoil { .. })));
         let fat = Problem { helix: Helix::with_turns(0.22e-6, 2.4e-6, 4.0, 0.15e-6).unwrap(), ..p };
         assert!(fat.solve().unwrap().warnings.iter().any(|w| matches!(w, Warning::NotSlender { .. })));
+        // A twentieth of a slender turn: ln(lambda/a) = 5.6 passes, but L/a = 13.8 < e^3.
+        let stub = Problem { helix: Helix::with_turns(0.22e-6, 2.4e-6, 0.05, 0.01e-6).unwrap(), ..p };
+        let w = stub.solve().unwrap().warnings;
+        assert!(w.iter().any(|w| matches!(w, Warning::ShortFilament { .. })), "{w:?}");
+        assert!(!w.iter().any(|w| matches!(w, Warning::NotSlender { .. })), "{w:?}");
+        assert!(!p.solve().unwrap().warnings.iter().any(|w| matches!(w, Warning::ShortFilament { .. })));
         // User-given coefficients: Eq. (9) with them; f still normalised by Eq. (11).
         let (zp, zq) = (2.0e-3, 1.5e-3);
         let user = Problem { model: Model::RftCoefficients { zeta_perp: zp, zeta_par: zq }, ..p };
