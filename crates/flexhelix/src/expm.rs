@@ -104,6 +104,10 @@ pub fn expm<const N: usize>(a: &Square<N>) -> Square<N> {
     ];
     const THETA13: f64 = 5.371920351148152;
     let nrm = norm1(a);
+    if !nrm.is_finite() {
+        // No number of squarings helps; the callers check the result for finiteness.
+        return [[f64::NAN; N]; N];
+    }
     let squarings = if nrm > THETA13 { (nrm / THETA13).log2().ceil() as i32 } else { 0 };
     let scale = 0.5_f64.powi(squarings);
     let a = combine(&[(scale, a)]);
@@ -179,5 +183,12 @@ mod tests {
                 assert!((e[i][j] - e2[i][j]).abs() < 1e-12 * norm1(&e));
             }
         }
+    }
+
+    #[test]
+    fn non_finite_input_returns_at_once() {
+        let mut a = [[0.0; 3]; 3];
+        a[0][1] = f64::INFINITY;
+        assert!(expm(&a).iter().flatten().all(|v| v.is_nan()));
     }
 }
