@@ -1106,8 +1106,6 @@ pub struct FigureFiles {
 /// All figure names, in order.
 pub const FIGURES: [&str; 6] = ["fig3", "fig4", "fig5", "fig6", "fig7", "fig8"];
 
-/// Refuse a non-empty directory without --force; create it if missing.
-
 fn csv_bytes(header: &[&str], rows: impl IntoIterator<Item = Vec<String>>) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(header)?;

@@ -831,9 +831,6 @@ pub fn parse_shard(s: &str) -> Result<Shard, UserError> {
 // ---------------------------------------------------------------------------------------------
 // Output.
 
-/// Refuse a non-empty directory without --force; create it if missing. (Same rule as
-/// `reproduce --out`, whose helper is private to reproduce.rs.)
-
 fn progress(quiet: bool, total: u64) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
