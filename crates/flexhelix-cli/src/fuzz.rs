@@ -12,11 +12,12 @@
 //! either: the rod solve takes about 5 ms per 1e4 radii, 100 ms for a field load across the axis
 //! (loads that vary along s need quadrature). Everything else is solved.
 
-use crate::case::{self, Case, Filament, Model};
-use crate::solve::{self, SolveReport};
-use crate::{resistance, resistance::ResistanceReport};
-use flexhelix::sbt::{CurveDiscretisation, Shape, auto_segments, stable_segment_range};
+use crate::{resistance, solve};
+use flexhelix::geometry::{CurveDiscretisation, Shape};
+use flexhelix::hydro::sbt::{auto_segments, stable_segment_range};
 use flexhelix::units::{self, Dimension};
+use flexhelix_case::report::{ResistanceReport, SolveReport};
+use flexhelix_case::{Case, Filament};
 use std::path::Path;
 
 /// Largest slender-body segment count solved by [`case_and_solve`].
@@ -69,21 +70,21 @@ pub fn case_and_solve(data: &[u8]) -> Outcome {
             std::io::Error::new(std::io::ErrorKind::NotFound, format!("no file {}", p.display()))
         })
     };
-    let c = match case::parse_case_with(&text, Path::new("."), &read) {
+    let c = match flexhelix_case::parse_case_with(&text, Path::new("."), &read) {
         Ok(c) => c,
         Err(e) => return rejected(e.to_string()),
     };
     if !matches!(c.filament, Filament::Helix { .. }) {
         // The rod solver refuses it with a message; the resistance matrix is defined.
-        match solve::problem(&c) {
+        match flexhelix_case::problem(&c) {
             Ok(_) => panic!("the rod solver accepted a {} filament", c.filament.shape_name()),
-            Err(e) => assert!(!e.0.is_empty()),
+            Err(e) => assert!(!e.is_empty()),
         }
         return resistance_of(&c);
     }
-    let problem = match solve::problem(&c) {
+    let problem = match flexhelix_case::problem(&c) {
         Ok(p) => p,
-        Err(e) => return rejected(e.0),
+        Err(e) => return rejected(e),
     };
     let length_over_radius = problem.helix.length() / problem.helix.radius();
     if length_over_radius > MAX_FUZZ_LENGTH_OVER_RADIUS
@@ -91,28 +92,26 @@ pub fn case_and_solve(data: &[u8]) -> Outcome {
     {
         return Outcome::Skipped(format!("L/R = {length_over_radius:e} > {MAX_FUZZ_LENGTH_OVER_RADIUS:e}"));
     }
-    if c.hydrodynamics.model == Model::Sbt && c.load.is_hydrodynamic() {
+    if flexhelix_case::run::uses_sbt(&c) {
         let shape = Shape::Helix { helix: problem.helix, discretisation: CurveDiscretisation::Tangent };
         if let Some(reason) = too_costly(&shape, problem.helix.filament_radius(), c.hydrodynamics.segments) {
             return Outcome::Skipped(reason);
         }
     }
-    let sol = match solve::solve_case(&c, &problem) {
+    let solved = match flexhelix_case::run::solve(&c) {
         Ok(s) => s,
-        Err(e) => return rejected(e.0),
+        Err(e @ flexhelix_case::Error::Internal(_)) => panic!("{e}"),
+        Err(e) => return rejected(e.to_string()),
     };
-    let report = solve::report(&c, &problem, &sol);
-    if let Err(e) = solve::check_finite(&report) {
-        panic!("{e}: {report:?}");
-    }
-    let human = solve::summary(&c, &problem, &report);
+    let report = solved.report;
+    let human = solve::summary(&c, &solved.problem, &report);
     assert!(human.contains("dz(L) ="));
     let json = serde_json::to_string(&report).expect("the report serialises");
     let back: serde_json::Value = serde_json::from_str(&json).expect("the JSON reads back");
     // serde_json's default float parser may be one ulp off.
     let dz = back["extension"]["dz"].as_f64().expect("dz is a number in the JSON");
     assert!((dz - report.extension.dz).abs() <= 1e-15 * report.extension.dz.abs());
-    let csv = solve::profile_csv(&sol, FUZZ_PROFILE_SAMPLES).expect("the profile CSV");
+    let csv = solve::profile_csv(&solved.solution, FUZZ_PROFILE_SAMPLES).expect("the profile CSV");
     let csv = String::from_utf8(csv).expect("the profile CSV is UTF-8");
     for cell in csv.lines().skip(1).flat_map(|l| l.split(',')) {
         let v: f64 = cell.parse().unwrap_or_else(|_| panic!("profile cell `{cell}` is not a number"));
@@ -136,23 +135,21 @@ fn too_costly(shape: &Shape, filament_radius: f64, segments: Option<usize>) -> O
 
 fn resistance_of(c: &Case) -> Outcome {
     if c.viscosity.is_some() {
-        let (shape, a) = match resistance::shape(c) {
+        let (shape, a) = match flexhelix_case::shape(c) {
             Ok(s) => s,
-            Err(e) => return rejected(e.0),
+            Err(e) => return rejected(e),
         };
         if let Some(reason) = too_costly(&shape, a, c.hydrodynamics.segments) {
             return Outcome::Skipped(reason);
         }
     }
-    match resistance::run(c) {
+    match flexhelix_case::run::resistance(c) {
         Ok(r) => {
-            if let Err(e) = resistance::check_finite(&r) {
-                panic!("{e}: {r:?}");
-            }
             assert!(resistance::summary(&r).contains("resistance matrix"));
             Outcome::Resistance(Box::new(r))
         }
-        Err(e) => rejected(e.0),
+        Err(e @ flexhelix_case::Error::Internal(_)) => panic!("{e}"),
+        Err(e) => rejected(e.to_string()),
     }
 }
 
@@ -263,7 +260,7 @@ pub const GARBAGE: &[&str] = &[
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference::SHIPPED_CASES;
+    use crate::shipped::SHIPPED_CASES;
 
     #[test]
     fn shipped_cases_solve_through_the_fuzz_entry() {

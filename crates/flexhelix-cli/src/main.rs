@@ -2,10 +2,10 @@
 
 use anyhow::Context;
 use clap::{Parser, Subcommand};
-use flexhelix_cli::output::{UserError, write_atomic};
-use flexhelix_cli::reference::{SHIPPED_CASES, case_reference, summary_line};
-use flexhelix_cli::{case, reproduce, resistance, solve, stiffness, sweep};
-use std::path::{Path, PathBuf};
+use flexhelix_cli::output::{UserError, case_error, read_case, write_atomic};
+use flexhelix_cli::shipped::{SHIPPED_CASES, summary_line};
+use flexhelix_cli::{reproduce, resistance, solve, stiffness, sweep};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser, Debug)]
@@ -136,36 +136,25 @@ A sweep file:\n  base = \"../cases/open-coil-rotation.toml\"   # relative to the
     },
 }
 
-fn read_case(path: &Path) -> anyhow::Result<case::Case> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| UserError(format!("cannot read case file {}: {e}", path.display())))?;
-    let base = path.parent().unwrap_or(Path::new("."));
-    case::parse_case(&text, base).map_err(|e| UserError(format!("{}: {e}", path.display())).into())
-}
-
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Solve { case, json, profile, samples } => {
             let c = read_case(&case)?;
-            let problem = solve::problem(&c).map_err(|e| UserError(format!("{}: {e}", case.display())))?;
-            let sol =
-                solve::solve_case(&c, &problem).map_err(|e| UserError(format!("{}: {e}", case.display())))?;
-            let report = solve::report(&c, &problem, &sol);
-            solve::check_finite(&report)?;
+            let solved = flexhelix_case::run::solve(&c).map_err(|e| case_error(&case, e))?;
+            let (problem, report) = (&solved.problem, &solved.report);
             if let Some(path) = profile {
-                let bytes = solve::profile_csv(&sol, samples as usize)?;
+                let bytes = solve::profile_csv(&solved.solution, samples as usize)?;
                 write_atomic(&path, &bytes).with_context(|| format!("--profile {}", path.display()))?;
             }
             if json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
+                println!("{}", serde_json::to_string_pretty(report)?);
             } else {
-                print!("{}", solve::summary(&c, &problem, &report));
+                print!("{}", solve::summary(&c, problem, report));
             }
         }
         Command::Resistance { case, json } => {
             let c = read_case(&case)?;
-            let report = resistance::run(&c).map_err(|e| UserError(format!("{}: {e}", case.display())))?;
-            resistance::check_finite(&report)?;
+            let report = flexhelix_case::run::resistance(&c).map_err(|e| case_error(&case, e))?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
             } else {
@@ -187,7 +176,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             })?;
             print!("{text}");
         }
-        Command::CaseReference => print!("{}", case_reference()),
+        Command::CaseReference => print!("{}", flexhelix_case::case_reference()),
         Command::Stiffness { case, extension, slope, json } => {
             stiffness::run(&stiffness::StiffnessArgs { case, extension, slope, json })?;
         }

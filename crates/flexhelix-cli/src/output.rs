@@ -1,7 +1,8 @@
 //! Writing results: atomic files, numbers with units.
 
 use anyhow::Context;
-use std::io::Write;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::{IsTerminal, Write};
 use std::path::Path;
 
 /// Bad input or an unusable output path: exit code 2.
@@ -81,4 +82,35 @@ pub fn prepare_dir(dir: &Path, force: bool) -> anyhow::Result<()> {
             .map_err(|e| UserError(format!("--out {}: cannot create directory: {e}", dir.display())))?;
     }
     Ok(())
+}
+
+/// A case-crate error as a command's error: bad input (exit 2) prefixed with the case file, or an
+/// internal failure (exit 1).
+pub fn case_error(path: &Path, e: flexhelix_case::Error) -> anyhow::Error {
+    match e {
+        e @ flexhelix_case::Error::File { .. } => UserError(e.to_string()).into(),
+        e if e.is_input() => UserError(format!("{}: {e}", path.display())).into(),
+        e => anyhow::anyhow!(e.to_string()),
+    }
+}
+
+/// Reads and parses a case file (errors name the file; exit code 2).
+pub fn read_case(path: &Path) -> anyhow::Result<flexhelix_case::Case> {
+    flexhelix_case::read_case(path).map_err(|e| match e {
+        e @ flexhelix_case::Error::File { .. } => UserError(e.to_string()).into(),
+        e => UserError(e.to_string()).into(),
+    })
+}
+
+/// A progress bar on stderr with `template` ({bar}, {pos}, {len}, {msg}, ...), hidden with
+/// `quiet` or when stderr is not a terminal.
+pub fn progress(quiet: bool, total: u64, template: &str) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
+    if let Ok(style) = ProgressStyle::with_template(template) {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb
 }

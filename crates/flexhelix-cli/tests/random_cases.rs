@@ -13,7 +13,8 @@
 //! Perturbed ones (a deleted line, a value replaced by garbage, an unknown key) must give either
 //! a clean error naming the key or the value, or finite results. Fixed seed, 256 cases each.
 
-use flexhelix_cli::case::{Case, parse_case};
+use flexhelix_case::report::SolveReport;
+use flexhelix_case::{Case, Error, parse_case};
 use flexhelix_cli::solve;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
@@ -249,12 +250,13 @@ prop_compose! {
 }
 
 /// Parse, build, solve and report; Err is the message.
-fn run(text: &str) -> Result<(Case, solve::SolveReport), String> {
+fn run(text: &str) -> Result<(Case, SolveReport), String> {
     let case = parse_case(text, Path::new(".")).map_err(|e| e.to_string())?;
-    let problem = solve::problem(&case).map_err(|e| e.0)?;
-    let sol = solve::solve_case(&case, &problem).map_err(|e| e.0)?;
-    let report = solve::report(&case, &problem, &sol);
-    solve::check_finite(&report).map_err(|e| format!("NOT FINITE: {e}"))?;
+    let solved = flexhelix_case::run::solve(&case).map_err(|e| match e {
+        Error::Internal(e) => format!("NOT FINITE: {e}"),
+        e => e.to_string(),
+    })?;
+    let (report, sol) = (solved.report, solved.solution);
     let csv = String::from_utf8(solve::profile_csv(&sol, 8).map_err(|e| format!("profile: {e}"))?).unwrap();
     for cell in csv.lines().skip(1).flat_map(|l| l.split(',')) {
         let v: f64 = cell.parse().map_err(|_| format!("NOT A NUMBER in the profile: {cell}"))?;

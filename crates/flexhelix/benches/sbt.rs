@@ -8,7 +8,8 @@
 
 use criterion::{BatchSize, BenchmarkId, Criterion, criterion_group, criterion_main};
 use flexhelix::Helix;
-use flexhelix::sbt::{Collocation, CurveDiscretisation, SbtProblem, SbtSolver, Shape, assemble_matrix};
+use flexhelix::geometry::{CurveDiscretisation, Shape};
+use flexhelix::hydro::sbt::{Collocation, SbtProblem, SbtSolver, assemble_matrix};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -54,6 +55,7 @@ fn benches(c: &mut Criterion) {
                     p.filament_radius(),
                     p.viscosity(),
                     p.collocation(),
+                    p.kernel(),
                 ))
             })
         });
@@ -64,7 +66,8 @@ fn benches(c: &mut Criterion) {
     g.sample_size(10).warm_up_time(Duration::from_millis(500));
     for n in SIZES {
         let p = problem(n);
-        let q = assemble_matrix(p.centreline(), p.filament_radius(), p.viscosity(), p.collocation());
+        let q =
+            assemble_matrix(p.centreline(), p.filament_radius(), p.viscosity(), p.collocation(), p.kernel());
         g.measurement_time(Duration::from_secs(if n >= 1000 { 20 } else { 3 }));
         g.bench_with_input(BenchmarkId::from_parameter(n), &p, |b, p| {
             b.iter_batched(

@@ -1,6 +1,7 @@
 //! Times the structured SBT solve from problem to resistance matrix (for profiling).
 use flexhelix::Helix;
-use flexhelix::sbt::{Collocation, CurveDiscretisation, SbtProblem, SbtSolver, Shape};
+use flexhelix::geometry::{CurveDiscretisation, Shape};
+use flexhelix::hydro::sbt::{Collocation, SbtProblem, SbtSolver};
 fn main() {
     let n: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(2000);
     let a = 5e-9;

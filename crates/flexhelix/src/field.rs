@@ -6,7 +6,7 @@
 
 use crate::geometry::Helix;
 use crate::loads::{Basis, Distributed};
-use crate::vec3::{Vec3, cross, dot, scale};
+use crate::numerics::vec3::{Vec3, cross, dot, scale};
 
 /// Torque density of Eq. (22) for a uniform field `field` (lab vector). For a field along the
 /// helix axis the frame components are constant: N = -chi_a E^2 sin(alpha) cos(alpha) n

@@ -9,19 +9,21 @@
 pub struct ReadmeDoctests;
 
 pub mod closed_form;
-pub mod expm;
+pub mod error;
 pub mod field;
 pub mod geometry;
+pub mod hydro;
+pub mod inverse;
 pub mod loads;
+pub mod numerics;
 pub mod problem;
-pub mod rft;
 pub mod rod;
-pub mod sbt;
 pub mod units;
-pub mod vec3;
 
+pub use error::InvalidParameter;
 pub use geometry::{Frame, GeometryError, Helix};
+pub use hydro::Model;
+pub use hydro::rft::{Rft, RftLambda};
 pub use loads::{Basis, Distributed, EndLoad, LineOfAction, LoadError, Loading, Profile};
-pub use problem::{Extension, LoadCase, Model, Problem, ProblemError, Solution, Warning};
-pub use rft::{Rft, RftLambda};
-pub use rod::{LinearRod, RodError, RodSolution, RodState};
+pub use problem::{Extension, LoadCase, Problem, ProblemError, Solution, Warning};
+pub use rod::{Deformation, LinearRod, RodError, RodSolution, RodState};

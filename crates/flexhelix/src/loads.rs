@@ -2,7 +2,7 @@
 //! (Eqs. 7-8), and the end loads at s = L (Eqs. 23-24).
 
 use crate::geometry::Helix;
-use crate::vec3::{Vec3, ZERO, cross, is_finite, sub};
+use crate::numerics::vec3::{Vec3, ZERO, cross, is_finite, norm, scale, sub};
 use std::fmt;
 use std::sync::Arc;
 
@@ -107,6 +107,24 @@ pub enum LineOfAction {
     Tip,
 }
 
+impl LineOfAction {
+    /// Both, in the order of [`LineOfAction::NAMES`].
+    pub const ALL: [LineOfAction; 2] = [LineOfAction::Axis, LineOfAction::Tip];
+    /// The names, as written in case files.
+    pub const NAMES: &'static [&'static str] = &["axis", "tip"];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            LineOfAction::Axis => "axis",
+            LineOfAction::Tip => "tip",
+        }
+    }
+    /// The line of action of a name in [`LineOfAction::NAMES`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
 /// Loads applied at the free end s = L.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EndLoad {
@@ -133,7 +151,7 @@ impl EndLoad {
                 sub([0.0, 0.0, tip[2]], tip)
             }
         };
-        (self.force, crate::vec3::add(self.moment, cross(arm, self.force)))
+        (self.force, crate::numerics::vec3::add(self.moment, cross(arm, self.force)))
     }
 }
 
@@ -166,11 +184,11 @@ impl Loading {
 
     /// Total K(s) in lab components.
     pub fn force_density_lab(&self, helix: &Helix, s: f64) -> Vec3 {
-        self.force_densities.iter().fold(ZERO, |acc, k| crate::vec3::add(acc, k.lab(helix, s)))
+        self.force_densities.iter().fold(ZERO, |acc, k| crate::numerics::vec3::add(acc, k.lab(helix, s)))
     }
     /// Total N(s) in lab components.
     pub fn torque_density_lab(&self, helix: &Helix, s: f64) -> Vec3 {
-        self.torque_densities.iter().fold(ZERO, |acc, k| crate::vec3::add(acc, k.lab(helix, s)))
+        self.torque_densities.iter().fold(ZERO, |acc, k| crate::numerics::vec3::add(acc, k.lab(helix, s)))
     }
 
     pub(crate) fn validate(&self) -> Result<(), LoadError> {
@@ -188,6 +206,11 @@ impl Loading {
         }
         Ok(())
     }
+}
+
+/// A uniform force per length `w` along `direction` (weight, Eqs. A28-A30; a body force).
+pub fn uniform_force(w: f64, direction: Vec3) -> Distributed {
+    Distributed::constant(Basis::Lab, scale(w / norm(direction), direction))
 }
 
 /// Invalid load.

@@ -118,7 +118,7 @@ fn nearly_straight_and_very_long_helices() {
 
 #[test]
 fn solver_matches_general_closed_forms_for_independent_twist_stiffness() {
-    use cf::Loading as L;
+    use cf::LoadKind as L;
     let kinds = [
         (L::AxialFlow, loads()[0].1),
         (L::Rotation, loads()[1].1),

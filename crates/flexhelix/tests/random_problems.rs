@@ -2,7 +2,7 @@
 //! solver's own identities (here: agreement with the closed forms for any C/A, and the mirror
 //! parity). Bounded so that it runs in CI in a few seconds.
 
-use flexhelix::closed_form::{self as cf, Loading as Cf};
+use flexhelix::closed_form::{self as cf, LoadKind as Cf};
 use flexhelix::{Helix, LineOfAction, LinearRod, LoadCase, Model, Problem, RftLambda};
 use proptest::prelude::*;
 

@@ -11,10 +11,10 @@
 //! while the fast solver is held to 1e-12 against itself at a different step and against the
 //! closed forms up to L/R = 1e4.
 
-use flexhelix::closed_form::{self as cf, Loading as Cf};
+use flexhelix::closed_form::{self as cf, LoadKind as Cf};
 use flexhelix::field::field_torque;
-use flexhelix::rft::uniform_force;
-use flexhelix::vec3::{Vec3, norm, sub};
+use flexhelix::loads::uniform_force;
+use flexhelix::numerics::vec3::{Vec3, norm, sub};
 use flexhelix::{
     Basis, Distributed, EndLoad, Helix, LineOfAction, LinearRod, LoadCase, Loading, Model, Problem, Rft,
     RftLambda, RodState,

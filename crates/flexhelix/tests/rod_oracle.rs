@@ -6,7 +6,7 @@
 //! the end conditions by linear shooting on F(0), M(0). It shares nothing with the propagator
 //! except the helix geometry and the load evaluation.
 
-use flexhelix::vec3::{Vec3, add, cross, dot, norm, scale, sub};
+use flexhelix::numerics::vec3::{Vec3, add, cross, dot, norm, scale, sub};
 use flexhelix::{Basis, Distributed, EndLoad, Helix, LineOfAction, LinearRod, Loading};
 
 type Y = [f64; 12];

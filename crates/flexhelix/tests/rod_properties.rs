@@ -1,6 +1,6 @@
 //! Identities the linear rod must satisfy whatever the closed forms say.
 
-use flexhelix::vec3::{Vec3, dot, norm, scale, sub};
+use flexhelix::numerics::vec3::{Vec3, dot, norm, scale, sub};
 use flexhelix::{
     Basis, Distributed, EndLoad, Helix, LineOfAction, LinearRod, LoadCase, Loading, Model, Problem, RftLambda,
 };
@@ -80,7 +80,7 @@ fn linearity() {
     for frac in [0.0, 0.3, 0.77, 1.0] {
         let s = frac * h.length();
         let (a, b, c) = (s1.state(s), s2.state(s), s3.state(s));
-        let comb = |x: Vec3, y: Vec3| flexhelix::vec3::add(scale(3.0, x), scale(-0.5, y));
+        let comb = |x: Vec3, y: Vec3| flexhelix::numerics::vec3::add(scale(3.0, x), scale(-0.5, y));
         for (x, y, z) in [
             (a.force, b.force, c.force),
             (a.moment, b.moment, c.moment),

@@ -1,6 +1,6 @@
 //! Slender-body force densities loading the rod: Table I of the paper.
 
-use flexhelix::sbt::Collocation;
+use flexhelix::hydro::sbt::Collocation;
 use flexhelix::{Helix, LinearRod, LoadCase, Model, Problem, RftLambda};
 
 fn ratio(

@@ -1,0 +1,163 @@
+//! The JSON documents of `solve`, `resistance` and `stiffness` (contracts: fields may be added,
+//! never renamed or dropped).
+
+use crate::case::Case;
+use flexhelix::inverse::{Observation, StiffnessFit};
+use flexhelix::{Extension, Problem, Solution};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// The `solve --json` document.
+#[derive(Debug, Clone, Serialize)]
+pub struct SolveReport {
+    pub filament: FilamentReport,
+    pub extension: Extension,
+    pub small_parameter: f64,
+    pub hydrodynamic_force: [f64; 3],
+    pub hydrodynamic_torque: [f64; 3],
+    pub warnings: Vec<String>,
+    pub load: String,
+    pub model: String,
+    pub rft_lambda: String,
+    /// Slender-body segments (null for RFT and non-hydrodynamic loads).
+    pub segments: Option<usize>,
+    /// Slender-body collocation, "point" or "averaged (8 points)" (null unless SBT was used).
+    pub collocation: Option<String>,
+    pub units: BTreeMap<&'static str, &'static str>,
+}
+
+/// The helix as solved.
+#[derive(Debug, Clone, Serialize)]
+pub struct FilamentReport {
+    pub pitch_angle: f64,
+    pub contour_length: f64,
+    pub curvature: f64,
+    pub torsion: f64,
+    pub turns: f64,
+    pub radius: f64,
+    pub pitch: f64,
+    pub filament_radius: f64,
+}
+
+impl SolveReport {
+    /// The report of `sol`, the solution of `p` built from `case`.
+    pub fn new(case: &Case, p: &Problem, sol: &Solution) -> Self {
+        let h = &p.helix;
+        let units = BTreeMap::from([
+            ("lengths", "m"),
+            ("angles", "rad"),
+            ("curvature, torsion", "1/m"),
+            ("force", "N"),
+            ("torque", "N m"),
+            ("f, small_parameter, dz_over_length, turns", "1"),
+        ]);
+        SolveReport {
+            filament: FilamentReport {
+                pitch_angle: h.pitch_angle(),
+                contour_length: h.length(),
+                curvature: h.curvature(),
+                torsion: h.torsion(),
+                turns: h.turns(),
+                radius: h.radius(),
+                pitch: h.pitch(),
+                filament_radius: h.filament_radius(),
+            },
+            extension: sol.extension,
+            small_parameter: sol.small_parameter,
+            hydrodynamic_force: sol.hydrodynamic_force,
+            hydrodynamic_torque: sol.hydrodynamic_torque,
+            warnings: sol.warnings.iter().map(|w| w.to_string()).collect(),
+            load: case.load.kind_name().into(),
+            model: case.hydrodynamics.model.name().into(),
+            rft_lambda: case.hydrodynamics.rft_lambda.name().into(),
+            segments: sol.segments,
+            collocation: sol.segments.map(|_| case.hydrodynamics.collocation.describe()),
+            units,
+        }
+    }
+
+    /// The first number of the report that is not finite, if any.
+    pub fn non_finite(&self) -> Option<f64> {
+        let f = &self.filament;
+        let e = &self.extension;
+        [f.pitch_angle, f.contour_length, f.curvature, f.torsion, f.turns, e.dz, e.f]
+            .into_iter()
+            .chain([self.small_parameter, e.dz_over_length])
+            .chain(self.hydrodynamic_force)
+            .chain(self.hydrodynamic_torque)
+            .find(|v| !v.is_finite())
+    }
+}
+
+/// The `resistance --json` document.
+#[derive(Debug, Clone, Serialize)]
+pub struct ResistanceReport {
+    /// (F, T) = -R (U, Omega) for the filament moving through fluid at rest; F, T exerted by the
+    /// fluid on the filament, T about `about`.
+    pub resistance_matrix: [[f64; 6]; 6],
+    pub order: [&'static str; 6],
+    pub about: [f64; 3],
+    pub segments: usize,
+    pub collocation: String,
+    pub units: [[&'static str; 2]; 2],
+}
+
+/// The `stiffness --json` document (`bending_stiffness`, `twist_stiffness` in N m^2).
+#[derive(Debug, Clone, Serialize)]
+pub struct StiffnessReport {
+    pub bending_stiffness: f64,
+    pub twist_stiffness: f64,
+    /// "extension" or "slope".
+    pub observed: &'static str,
+    /// The observed value in SI (`observed_unit`).
+    pub observed_value: f64,
+    pub observed_unit: &'static str,
+    /// |dz(L)| the result reproduces, m.
+    pub target_extension: f64,
+    /// dz(L) at the result (signed: negative is compression), m.
+    pub dz: f64,
+    /// dz(L) at the case's own stiffness, m.
+    pub dz_at_case_stiffness: f64,
+    pub case_bending_stiffness: f64,
+    pub case_twist_stiffness: f64,
+    pub small_parameter: f64,
+    pub load: String,
+    pub model: String,
+    pub rft_lambda: String,
+    /// Warnings of the solve at the result (e.g. a deflection too large for linear theory).
+    pub warnings: Vec<String>,
+}
+
+impl StiffnessReport {
+    /// The report of a fit of `problem` (built from `case`) to `obs`; `observed_unit` is the SI
+    /// unit of the observation.
+    pub fn new(
+        case: &Case,
+        problem: &Problem,
+        obs: Observation,
+        unit: &'static str,
+        fit: &StiffnessFit,
+    ) -> Self {
+        let (observed, observed_value) = match obs {
+            Observation::Extension(e) => ("extension", e),
+            Observation::Slope(s) => ("slope", s),
+        };
+        StiffnessReport {
+            bending_stiffness: fit.rod.bending_stiffness(),
+            twist_stiffness: fit.rod.twist_stiffness(),
+            observed,
+            observed_value,
+            observed_unit: unit,
+            target_extension: fit.target,
+            dz: fit.fitted.extension.dz,
+            dz_at_case_stiffness: fit.at_case.extension.dz,
+            case_bending_stiffness: problem.rod.bending_stiffness(),
+            case_twist_stiffness: problem.rod.twist_stiffness(),
+            small_parameter: fit.fitted.small_parameter,
+            load: case.load.kind_name().into(),
+            model: case.hydrodynamics.model.name().into(),
+            rft_lambda: case.hydrodynamics.rft_lambda.name().into(),
+            warnings: fit.fitted.warnings.iter().map(|w| w.to_string()).collect(),
+        }
+    }
+}

@@ -1,0 +1,156 @@
+//! The dz plot of a sweep.
+
+use crate::plot::{Chart, LegendPosition, LineStyle, PALETTE, Series};
+use flexhelix::units::{self, Dimension};
+use flexhelix_case::sweep::{Row, si_unit};
+use flexhelix_case::{CASE_KEYS, ValueKind};
+
+/// Power-of-ten scale of values up to `max_abs` and its SI prefix: (factor, prefix).
+fn prefix_scale(max_abs: f64) -> (f64, &'static str) {
+    const P: [(i32, &str); 9] =
+        [(-18, "a"), (-15, "f"), (-12, "p"), (-9, "n"), (-6, "u"), (-3, "m"), (0, ""), (3, "k"), (6, "M")];
+    if !(max_abs.is_finite() && max_abs > 0.0) {
+        return (1.0, "");
+    }
+    let e = ((max_abs.log10() / 3.0).floor() as i32 * 3).clamp(-18, 6);
+    let p = P.iter().find(|(x, _)| *x == e).map_or("", |(_, p)| p);
+    (10f64.powi(e), p)
+}
+
+/// SI values of a key's cells if they are all numbers of one dimension.
+fn numeric_cells(key: &str, cells: &[&str]) -> Option<(Vec<f64>, Option<Dimension>)> {
+    let ck = CASE_KEYS.iter().find(|k| k.key == key)?;
+    let mut dim: Option<Dimension> = None;
+    let mut xs = Vec::with_capacity(cells.len());
+    for c in cells {
+        let q = units::parse_quantity(c).ok()?;
+        let d = match ck.value {
+            ValueKind::Quantity(dims) if units::is_bare_number(c) => (dims.len() == 1).then(|| dims[0])?,
+            ValueKind::Quantity(_) => q.dim,
+            ValueKind::Number | ValueKind::Integer if units::is_bare_number(c) => Dimension::DIMENSIONLESS,
+            _ => return None,
+        };
+        if dim.is_some_and(|x| x != d) {
+            return None;
+        }
+        dim = Some(d);
+        xs.push(q.value);
+    }
+    Some((xs, dim.filter(|d| *d != Dimension::DIMENSIONLESS)))
+}
+
+/// dz(L) against the first swept key, one line per combination of the other keys (crossed), or
+/// a single line (zip or one key); past 8 lines they share one legend entry.
+pub fn dz_chart(keys: &[String], zip: bool, rows: &[Row]) -> Chart {
+    let first = keys.first().map_or("case", String::as_str);
+    let cells: Vec<&str> = rows.iter().map(|r| r.values.first().map_or("", String::as_str)).collect();
+    let (xs, x_label) = match numeric_cells(first, &cells) {
+        Some((xs, dim)) => {
+            let unit = dim.and_then(si_unit);
+            let (f, p) = if unit.is_some() {
+                prefix_scale(xs.iter().fold(0.0f64, |m, x| m.max(x.abs())))
+            } else {
+                (1.0, "")
+            };
+            let label = match unit {
+                Some(u) => format!("{first} ({p}{u})"),
+                None => first.to_string(),
+            };
+            (xs.iter().map(|x| x / f).collect::<Vec<_>>(), label)
+        }
+        None => {
+            (rows.iter().map(|r| r.case as f64).collect(), format!("case index ({first} is not numeric)"))
+        }
+    };
+    let dz: Vec<f64> = rows
+        .iter()
+        .map(|r| {
+            r.report
+                .iter()
+                .find(|(k, _)| k == "extension.dz")
+                .and_then(|(_, v)| v.parse::<f64>().ok())
+                .unwrap_or(f64::NAN)
+        })
+        .collect();
+    let (yf, yp) = prefix_scale(dz.iter().filter(|v| v.is_finite()).fold(0.0f64, |m, x| m.max(x.abs())));
+
+    // Group by the values of the other keys that vary, in order of first appearance.
+    let varying: Vec<usize> = (1..keys.len())
+        .filter(|&j| {
+            !zip && rows.iter().any(|r| rows.first().is_some_and(|r0| r0.values.get(j) != r.values.get(j)))
+        })
+        .collect();
+    let mut groups: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    for (i, r) in rows.iter().enumerate() {
+        let name = if varying.is_empty() {
+            "dz(L)".to_string()
+        } else {
+            varying.iter().map(|&j| format!("{} = {}", keys[j], r.values[j])).collect::<Vec<_>>().join(", ")
+        };
+        let p = (xs[i], dz[i] / yf);
+        match groups.iter_mut().find(|g| g.0 == name) {
+            Some(g) => g.1.push(p),
+            None => groups.push((name, vec![p])),
+        }
+    }
+    for g in &mut groups {
+        g.1.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    let styles = [LineStyle::Solid, LineStyle::Dashed];
+    let series: Vec<Series> = if groups.len() <= 8 {
+        groups
+            .into_iter()
+            .enumerate()
+            .map(|(i, (name, points))| Series {
+                name,
+                points,
+                style: styles[(i / PALETTE.len()) % styles.len()],
+                color: PALETTE[i % PALETTE.len()],
+            })
+            .collect()
+    } else {
+        let n = groups.len();
+        let mut points = Vec::new();
+        for (_, g) in groups {
+            points.extend(g);
+            points.push((f64::NAN, f64::NAN));
+        }
+        vec![Series {
+            name: format!(
+                "dz(L), one line per value of {} ({n} lines)",
+                varying.iter().map(|&j| keys[j].as_str()).collect::<Vec<_>>().join(", ")
+            ),
+            points,
+            style: LineStyle::Solid,
+            color: PALETTE[1],
+        }]
+    };
+    let (lo, hi) = xs
+        .iter()
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+    let x_range = if !(lo.is_finite() && hi.is_finite()) {
+        (0.0, 1.0)
+    } else if hi > lo {
+        let pad = 0.02 * (hi - lo);
+        (lo - pad, hi + pad)
+    } else {
+        let pad = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        (lo - pad, hi + pad)
+    };
+    // The legend goes to the upper corner the curves leave free.
+    let rising = series.iter().any(|s| {
+        let fin: Vec<f64> = s.points.iter().map(|p| p.1).filter(|y| y.is_finite()).collect();
+        fin.len() >= 2 && fin[fin.len() - 1] > fin[0]
+    });
+    Chart {
+        title: format!("flexhelix sweep: dz(L) against {first}"),
+        x_label,
+        y_label: format!("dz(L) ({yp}m)"),
+        x_range,
+        y_range: Chart::fit_y(&series, &[], 0.08),
+        series,
+        legend: if rising { LegendPosition::UpperLeft } else { LegendPosition::UpperRight },
+        size: (800, 600),
+    }
+}

@@ -1,0 +1,36 @@
+//! The result of a problem.
+
+use super::Warning;
+use crate::loads::Loading;
+use crate::numerics::vec3::Vec3;
+use crate::rod::RodSolution;
+
+/// dz(L) and its normalised forms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Extension {
+    /// z . dr(L), m; positive is extension.
+    pub dz: f64,
+    pub dz_over_length: f64,
+    /// The paper's dimensionless extension for the load kind (Eqs. 23-27).
+    pub f: f64,
+}
+
+/// Result of [`Problem::solve`].
+#[derive(Debug)]
+pub struct Solution {
+    pub extension: Extension,
+    /// The expansion parameter of the load (e.g. zeta_par v R^2 L / A), the scale of dz/L.
+    pub small_parameter: f64,
+    /// Total force the fluid exerts on the filament, N (zero for non-hydrodynamic loads).
+    pub hydrodynamic_force: Vec3,
+    /// Total hydrodynamic torque about the origin of Eq. (1), N m.
+    pub hydrodynamic_torque: Vec3,
+    /// RFT parallel coefficient used for the f normalisation (None without a viscosity).
+    pub zeta_par: Option<f64>,
+    /// Slender-body segments used (None for RFT or non-hydrodynamic loads).
+    pub segments: Option<usize>,
+    pub warnings: Vec<Warning>,
+    pub rod: RodSolution,
+    pub loading: Loading,
+}

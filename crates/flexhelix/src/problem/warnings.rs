@@ -1,0 +1,52 @@
+//! Warnings that a problem is near or outside the theory's domain.
+
+use std::fmt;
+
+/// A warning that the inputs are near or outside the theory's domain.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Warning {
+    /// The linear expansion parameter exceeds 0.1.
+    SmallParameter { value: f64 },
+    /// The computed rotation or displacement is not small.
+    LargeDeflection { max_rotation: f64, max_displacement_over_length: f64 },
+    /// ln(lambda/a) too small for the asymptotic resistance coefficients.
+    NotSlender { log_lambda_over_a: f64 },
+    /// RFT for a close-coiled helix, where it neglects the shielding of one turn by the next.
+    RftCloseCoil { pitch_over_circumference: f64 },
+    /// The whole filament is short compared with its thickness: ln(L/a) < 3, so both RFT and SBT
+    /// (asymptotic in a/L) are rough (a fraction of a turn can pass the per-turn NotSlender test).
+    ShortFilament { length_over_radius: f64 },
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Warning::SmallParameter { value } => write!(
+                f,
+                "small parameter {value:.3} > 0.1: the load is not small, linear theory is outside its domain"
+            ),
+            Warning::LargeDeflection { max_rotation, max_displacement_over_length } => write!(
+                f,
+                "deflection not small: max |theta| = {max_rotation:.3} rad, max |dr|/L = \
+                 {max_displacement_over_length:.3}; linear theory needs both << 1"
+            ),
+            Warning::NotSlender { log_lambda_over_a } => write!(
+                f,
+                "ln(lambda/a) = {log_lambda_over_a:.2} < 3: the filament is too thick for the asymptotic \
+                 resistive-force coefficients (Eqs. 10-11) to mean much"
+            ),
+            Warning::ShortFilament { length_over_radius } => write!(
+                f,
+                "the filament is only L/a = {length_over_radius:.1} filament radii long (ln(L/a) < 3): \
+                 resistive-force and slender-body theory assume L >> a and are rough here"
+            ),
+            Warning::RftCloseCoil { pitch_over_circumference } => write!(
+                f,
+                "resistive-force theory for a close-coiled helix (|P|/(2 pi R) = {pitch_over_circumference:.2} < 1): \
+                 it neglects the shielding of each turn by its neighbours and overestimates axial-flow \
+                 extension several-fold (Table I); use model = \"sbt\""
+            ),
+        }
+    }
+}
