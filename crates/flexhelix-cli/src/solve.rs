@@ -71,7 +71,7 @@ pub fn summary(case: &Case, p: &Problem, r: &SolveReport) -> String {
 /// The `--profile` CSV: s and, in lab components, K, N, F, M, theta, dr (plus K in frame components).
 /// With slender-body loads the rows are the segment midpoints (K per segment) and the two ends.
 pub fn profile_csv(sol: &Solution, samples: usize) -> anyhow::Result<Vec<u8>> {
-    let h = sol.rod.helix();
+    let h = sol.rod.rest();
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["s_m".to_string()];
     for (name, unit, axes) in [

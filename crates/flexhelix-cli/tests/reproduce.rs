@@ -1,6 +1,6 @@
 //! `flexhelix reproduce` and `flexhelix stiffness` end to end, through the binary.
 
-use flexhelix::{Helix, LinearRod, LoadCase, Model, Problem, Rft, RftLambda, closed_form};
+use flexhelix::{Helix, LinearRod, LoadCase, Problem, Rft, RftLambda, closed_form};
 use serde_json::Value;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -141,14 +141,8 @@ fn summary_json_contract() {
     }
     // The Hoshikawa-Kamiya slope: RFT (turn) at A = 1.4e-23 N m^2, computed here independently.
     let close = Helix::with_turns(0.6e-6, 0.5e-6, 11.5, 0.01e-6).unwrap();
-    let p = Problem {
-        helix: close,
-        rod: LinearRod::isotropic(1.4e-23).unwrap(),
-        viscosity: Some(1e-3),
-        load: LoadCase::AxialFlow { speed: 2e-5 },
-        model: Model::Rft,
-        rft_lambda: RftLambda::Turn,
-    };
+    let p = Problem::new(close, LinearRod::isotropic(1.4e-23).unwrap(), LoadCase::AxialFlow { speed: 2e-5 })
+        .with_viscosity(1e-3);
     let slope = p.solve().unwrap().extension.dz / 2e-5;
     let ours = st["hoshikawa_kamiya"]["slope"].as_f64().unwrap();
     assert!((ours / slope - 1.0).abs() < 1e-10, "{ours} vs {slope}");
@@ -158,14 +152,12 @@ fn summary_json_contract() {
     assert!((ratio / t["close"]["axial"].as_f64().unwrap() - 1.0).abs() < 1e-10);
     // Berg: A_min = A |dz(A)| / 0.2 um for the normal helix at 100 Hz.
     let normal = Helix::with_turns(0.22e-6, 2.4e-6, 4.0, 0.01e-6).unwrap();
-    let p = Problem {
-        helix: normal,
-        rod: LinearRod::isotropic(1e-22).unwrap(),
-        viscosity: Some(1e-3),
-        load: LoadCase::Rotation { angular_velocity: 2.0 * PI * 100.0 },
-        model: Model::Rft,
-        rft_lambda: RftLambda::Turn,
-    };
+    let p = Problem::new(
+        normal,
+        LinearRod::isotropic(1e-22).unwrap(),
+        LoadCase::Rotation { angular_velocity: 2.0 * PI * 100.0 },
+    )
+    .with_viscosity(1e-3);
     let bound = 1e-22 * p.solve().unwrap().extension.dz.abs() / 0.2e-6;
     let ours = st["berg_bound"]["rft"].as_f64().unwrap();
     assert!((ours / bound - 1.0).abs() < 1e-10, "{ours} vs {bound}");
@@ -184,14 +176,9 @@ fn solver_f(fig: &str, alpha: f64) -> f64 {
         "fig7" => LoadCase::Field { field: 2e5, susceptibility_anisotropy: 1e-24, direction: z },
         _ => LoadCase::Weight { force_per_length: 1e-10, direction: z },
     };
-    let p = Problem {
-        helix,
-        rod: LinearRod::isotropic(3e-24).unwrap(),
-        viscosity: Some(2e-3),
-        load,
-        model: Model::Rft,
-        rft_lambda: RftLambda::Radian,
-    };
+    let p = Problem::new(helix, LinearRod::isotropic(3e-24).unwrap(), load)
+        .with_viscosity(2e-3)
+        .with_rft_lambda(RftLambda::Radian);
     p.solve().unwrap().extension.f
 }
 

@@ -1,19 +1,17 @@
 //! The linear rod solve with resistive-force loads (the inner loop of every sweep).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexhelix::{Helix, LinearRod, LoadCase, Model, Problem, RftLambda};
+use flexhelix::{Helix, LinearRod, LoadCase, Problem};
 use std::hint::black_box;
 
 /// The E. coli normal helix (R = 0.22 um, P = 2.4 um, 4 turns, a = 10 nm) rotating at 100 Hz.
 fn normal() -> Problem {
-    Problem {
-        helix: Helix::with_turns(0.22e-6, 2.4e-6, 4.0, 0.01e-6).unwrap(),
-        rod: LinearRod::isotropic(1e-22).unwrap(),
-        viscosity: Some(1e-3),
-        load: LoadCase::Rotation { angular_velocity: 628.3 },
-        model: Model::Rft,
-        rft_lambda: RftLambda::Turn,
-    }
+    Problem::new(
+        Helix::with_turns(0.22e-6, 2.4e-6, 4.0, 0.01e-6).unwrap(),
+        LinearRod::isotropic(1e-22).unwrap(),
+        LoadCase::Rotation { angular_velocity: 628.3 },
+    )
+    .with_viscosity(1e-3)
 }
 
 fn benches(c: &mut Criterion) {

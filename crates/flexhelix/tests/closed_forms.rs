@@ -2,7 +2,7 @@
 //! of L/R including non-integer turns; and the leading-order limits as R/L -> 0.
 
 use flexhelix::closed_form as cf;
-use flexhelix::{Helix, LineOfAction, LinearRod, LoadCase, Model, Problem, RftLambda};
+use flexhelix::{Helix, LineOfAction, LinearRod, LoadCase, Problem};
 
 const Z: [f64; 3] = [0.0, 0.0, 1.0];
 
@@ -47,14 +47,12 @@ fn solve_f(alpha: f64, l_over_r: f64, load: LoadCase) -> f64 {
 fn solve_f_ratio(alpha: f64, l_over_r: f64, load: LoadCase, c_over_a: f64) -> f64 {
     let r = 1e-6;
     let pitch = 2.0 * std::f64::consts::PI * r / alpha.tan();
-    let p = Problem {
-        helix: Helix::new(r, pitch, l_over_r * r, 1e-3 * r).unwrap(),
-        rod: LinearRod::new(1e-24, c_over_a * 1e-24).unwrap(),
-        viscosity: Some(1e-3),
+    let p = Problem::new(
+        Helix::new(r, pitch, l_over_r * r, 1e-3 * r).unwrap(),
+        LinearRod::new(1e-24, c_over_a * 1e-24).unwrap(),
         load,
-        model: Model::Rft,
-        rft_lambda: RftLambda::Turn,
-    };
+    )
+    .with_viscosity(1e-3);
     p.solve().unwrap().extension.f
 }
 

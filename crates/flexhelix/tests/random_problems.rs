@@ -3,7 +3,7 @@
 //! parity). Bounded so that it runs in CI in a few seconds.
 
 use flexhelix::closed_form::{self as cf, LoadKind as Cf};
-use flexhelix::{Helix, LineOfAction, LinearRod, LoadCase, Model, Problem, RftLambda};
+use flexhelix::{Helix, LineOfAction, LinearRod, LoadCase, Problem};
 use proptest::prelude::*;
 
 const Z: [f64; 3] = [0.0, 0.0, 1.0];
@@ -51,14 +51,7 @@ proptest! {
         };
         let c_over_a = 10f64.powf(log_twist);
         let (load, cf_kind) = load(kind);
-        let p = Problem {
-            helix,
-            rod: LinearRod::new(1e-23, c_over_a * 1e-23).unwrap(),
-            viscosity: Some(1e-3),
-            load,
-            model: Model::Rft,
-            rft_lambda: RftLambda::Turn,
-        };
+        let p = Problem::new(helix, LinearRod::new(1e-23, c_over_a * 1e-23).unwrap(), load).with_viscosity(1e-3);
         let sol = match p.solve() {
             Ok(s) => s,
             Err(e) => {

@@ -16,8 +16,8 @@ use flexhelix::field::field_torque;
 use flexhelix::loads::uniform_force;
 use flexhelix::numerics::vec3::{Vec3, norm, sub};
 use flexhelix::{
-    Basis, Distributed, EndLoad, Helix, LineOfAction, LinearRod, LoadCase, Loading, Model, Problem, Rft,
-    RftLambda, RodState,
+    Basis, Distributed, EndLoad, Helix, LineOfAction, LinearRod, LoadCase, Loading, Problem, Rft, RftLambda,
+    RodState,
 };
 use proptest::prelude::*;
 
@@ -158,14 +158,7 @@ proptest! {
         };
         let h = helix(alpha, left, 10f64.powf(log_l));
         let ratio = 10f64.powf(log_ratio);
-        let p = Problem {
-            helix: h,
-            rod: LinearRod::new(BENDING, BENDING * ratio).unwrap(),
-            viscosity: Some(1e-3),
-            load,
-            model: Model::Rft,
-            rft_lambda: RftLambda::Turn,
-        };
+        let p = Problem::new(h, LinearRod::new(BENDING, BENDING * ratio).unwrap(), load).with_viscosity(1e-3);
         let f = p.solve().unwrap().extension.f;
         let exact = cf::extension_factor(cf_kind, h.pitch_angle(), h.length() / h.radius(), ratio).unwrap();
         let err = (f - exact).abs() / exact.abs().max(1e-2);

@@ -1,9 +1,7 @@
 //! Identities the linear rod must satisfy whatever the closed forms say.
 
 use flexhelix::numerics::vec3::{Vec3, dot, norm, scale, sub};
-use flexhelix::{
-    Basis, Distributed, EndLoad, Helix, LineOfAction, LinearRod, LoadCase, Loading, Model, Problem, RftLambda,
-};
+use flexhelix::{Basis, Distributed, EndLoad, Helix, LineOfAction, LinearRod, LoadCase, Loading, Problem};
 use std::f64::consts::PI;
 
 /// Composite Gauss-Legendre (10 points on each of n panels) of g over [0, L].
@@ -94,14 +92,12 @@ fn linearity() {
 }
 
 fn problem(pitch: f64, load: LoadCase, twist_ratio: f64) -> Problem {
-    Problem {
-        helix: Helix::with_turns(0.22e-6, pitch, 3.6, 0.01e-6).unwrap(),
-        rod: LinearRod::new(1e-24, twist_ratio * 1e-24).unwrap(),
-        viscosity: Some(1e-3),
+    Problem::new(
+        Helix::with_turns(0.22e-6, pitch, 3.6, 0.01e-6).unwrap(),
+        LinearRod::new(1e-24, twist_ratio * 1e-24).unwrap(),
         load,
-        model: Model::Rft,
-        rft_lambda: RftLambda::Turn,
-    }
+    )
+    .with_viscosity(1e-3)
 }
 
 #[test]

@@ -10,14 +10,9 @@ fn ratio(
     collocation: Collocation,
     segments: Option<usize>,
 ) -> f64 {
-    let rft = Problem {
-        helix: h,
-        rod: LinearRod::isotropic(1e-22).unwrap(),
-        viscosity: Some(1e-3),
-        load,
-        model: Model::Rft,
-        rft_lambda: lambda,
-    };
+    let rft = Problem::new(h, LinearRod::isotropic(1e-22).unwrap(), load)
+        .with_viscosity(1e-3)
+        .with_rft_lambda(lambda);
     let sbt = Problem { model: Model::Sbt { segments, collocation }, ..rft }.solve().unwrap();
     // f always uses the RFT zeta_par, so f_sbt / f_rft is the Table I ratio.
     let f_rft = rft.solve().unwrap().extension.f;

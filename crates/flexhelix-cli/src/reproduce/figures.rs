@@ -104,14 +104,7 @@ impl FigureF {
         let r = NORMAL.radius;
         let helix = Helix::new(r, 2.0 * PI * r / alpha.tan(), FIG_L_OVER_R * r, 1e-3 * r)
             .with_context(|| format!("internal error: helix at alpha = {alpha}"))?;
-        Ok(Problem {
-            helix,
-            rod: LinearRod::isotropic(A_REF)?,
-            viscosity: Some(VISCOSITY),
-            load: self.load(),
-            model: Model::Rft,
-            rft_lambda: RftLambda::Turn,
-        })
+        Ok(Problem::new(helix, LinearRod::isotropic(A_REF)?, self.load()).with_viscosity(VISCOSITY))
     }
 
     /// f from the rod solver (all orders in R/L).

@@ -16,7 +16,7 @@ use crate::hydro::sbt::SbtError;
 use crate::hydro::{HydroError, Model};
 use crate::loads::{Distributed, EndLoad, Loading, uniform_force};
 use crate::numerics::vec3::{Vec3, ZERO, add, cross, norm, scale, sub};
-use crate::rod::{LinearRod, RodError, RodSolution};
+use crate::rod::{Deformation, LinearRod, RodError};
 
 /// A complete linear problem: build it with [`Problem::new`] and the `with_*` methods, or with
 /// struct update syntax from another problem. [`Problem::solve`] checks it as a whole.
@@ -283,7 +283,7 @@ impl Problem {
             zeta_par,
             segments: None,
             warnings,
-            rod,
+            rod: Box::new(rod),
             loading,
         })
     }
@@ -311,8 +311,8 @@ impl Problem {
 /// Total distributed force Int K ds and torque about the origin Int (r x K + N) ds, read off
 /// the exact rod solution by global equilibrium: F(0) = F(L) + Int K, and
 /// M(0) + r(0) x F(0) = Int (r x K + N) + r(L) x F(L) + M(L).
-pub fn distributed_totals(rod: &RodSolution, loading: &Loading) -> (Vec3, Vec3) {
-    let h = rod.helix();
+pub fn distributed_totals(rod: &dyn Deformation, loading: &Loading) -> (Vec3, Vec3) {
+    let h = rod.rest();
     let base = rod.state(0.0);
     let (f_end, m_end) = loading.end.at_tip(h);
     let force = sub(base.force, f_end);
@@ -330,14 +330,12 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn normal(pitch: f64) -> Problem {
-        Problem {
-            helix: Helix::with_turns(0.22e-6, pitch, 4.0, 0.01e-6).unwrap(),
-            rod: LinearRod::isotropic(1e-24).unwrap(),
-            viscosity: Some(1e-3),
-            load: LoadCase::Rotation { angular_velocity: 2.0 * std::f64::consts::PI * 100.0 },
-            model: Model::Rft,
-            rft_lambda: RftLambda::Turn,
-        }
+        Problem::new(
+            Helix::with_turns(0.22e-6, pitch, 4.0, 0.01e-6).unwrap(),
+            LinearRod::isotropic(1e-24).unwrap(),
+            LoadCase::Rotation { angular_velocity: 2.0 * std::f64::consts::PI * 100.0 },
+        )
+        .with_viscosity(1e-3)
     }
 
     #[test]
@@ -384,18 +382,11 @@ mod tests {
     #[test]
     fn overflowing_results_are_an_error_not_nan() {
         // Found by fuzzing: chi_a E^2 = 5e97 N on A = 1e-240 N m^2 overflowed to NaN.
-        let p = Problem {
-            helix: Helix::with_turns(0.52e-6, 2.4e-6, 4.0, 0.01e-6).unwrap(),
-            rod: LinearRod::isotropic(1e-240).unwrap(),
-            viscosity: None,
-            load: LoadCase::Field {
-                field: 1e61,
-                susceptibility_anisotropy: 5e-25,
-                direction: [0.0, 0.0, 1.0],
-            },
-            model: Model::Rft,
-            rft_lambda: RftLambda::Turn,
-        };
+        let p = Problem::new(
+            Helix::with_turns(0.52e-6, 2.4e-6, 4.0, 0.01e-6).unwrap(),
+            LinearRod::isotropic(1e-240).unwrap(),
+            LoadCase::Field { field: 1e61, susceptibility_anisotropy: 5e-25, direction: [0.0, 0.0, 1.0] },
+        );
         let e = p.solve().unwrap_err();
         assert!(matches!(e, ProblemError::NonFiniteResult { .. }), "{e}");
         assert!(e.to_string().contains("not finite") && e.to_string().contains("stiffness"), "{e}");

@@ -3,7 +3,7 @@
 use super::Warning;
 use crate::loads::Loading;
 use crate::numerics::vec3::Vec3;
-use crate::rod::RodSolution;
+use crate::rod::Deformation;
 
 /// dz(L) and its normalised forms.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,6 +31,8 @@ pub struct Solution {
     /// Slender-body segments used (None for RFT or non-hydrodynamic loads).
     pub segments: Option<usize>,
     pub warnings: Vec<Warning>,
-    pub rod: RodSolution,
+    /// The solved rod (the linear theory's [`crate::rod::RodSolution`]), read through the
+    /// theory-independent [`Deformation`].
+    pub rod: Box<dyn Deformation>,
     pub loading: Loading,
 }

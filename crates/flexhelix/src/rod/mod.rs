@@ -8,7 +8,7 @@ pub mod linear;
 
 pub use linear::{LinearRod, RodSolution};
 
-use crate::geometry::Frame;
+use crate::geometry::{Frame, Helix};
 use crate::loads::LoadError;
 use crate::numerics::vec3::Vec3;
 
@@ -39,6 +39,8 @@ pub struct RodState {
 
 /// A solved rod, whatever its theory: the state along s, the tip, sampling.
 pub trait Deformation: std::fmt::Debug + Send + Sync {
+    /// The rest shape.
+    fn rest(&self) -> &Helix;
     /// Contour length L.
     fn length(&self) -> f64;
     /// State at arc length s (clamped to [0, L]).

@@ -181,6 +181,9 @@ impl RodSolution {
 }
 
 impl crate::rod::Deformation for RodSolution {
+    fn rest(&self) -> &Helix {
+        &self.helix
+    }
     fn length(&self) -> f64 {
         self.helix.length()
     }
