@@ -12,6 +12,7 @@ pub mod closed_form;
 pub mod expm;
 pub mod field;
 pub mod geometry;
+pub mod keller_rubinow;
 pub mod loads;
 pub mod problem;
 pub mod rft;
