@@ -1,15 +1,18 @@
 //! Keller–Rubinow: spectral convergence, reciprocity, structured against dense, and the paper's
 //! slender-body method within its own spread.
 
+use flexhelix::Helix;
 use flexhelix::keller_rubinow::*;
 use flexhelix::sbt::{CurveDiscretisation, SbtProblem, SbtSolver, Shape};
-use flexhelix::Helix;
 
 const MU: f64 = 1e-3;
 const A: f64 = 0.01e-6;
 
 fn open_coil(pitch: f64) -> Shape {
-    Shape::Helix { helix: Helix::with_turns(0.22e-6, pitch, 4.0, A).unwrap(), discretisation: CurveDiscretisation::Tangent }
+    Shape::Helix {
+        helix: Helix::with_turns(0.22e-6, pitch, 4.0, A).unwrap(),
+        discretisation: CurveDiscretisation::Tangent,
+    }
 }
 
 fn resistance(shape: &Shape, ends: Ends, panels: usize, order: usize) -> [[f64; 6]; 6] {
@@ -24,14 +27,18 @@ fn spectral_convergence_in_order_and_panels() {
     // q = 10, panels 4, 6, 8, 12: 1.3e-6, 1.7e-8, 3.4e-9, 2.9e-12.
     let shape = open_coil(2.4e-6);
     let reference = resistance(&shape, Ends::Spheroid, 16, 14);
-    let by_order: Vec<f64> =
-        [6, 8, 10, 12].iter().map(|&q| normalised_difference(&resistance(&shape, Ends::Spheroid, 8, q), &reference)).collect();
+    let by_order: Vec<f64> = [6, 8, 10, 12]
+        .iter()
+        .map(|&q| normalised_difference(&resistance(&shape, Ends::Spheroid, 8, q), &reference))
+        .collect();
     for w in by_order.windows(2) {
         assert!(w[1] < w[0] / 15.0, "order: {by_order:?}");
     }
     assert!(by_order[3] < 1e-10, "{by_order:?}");
-    let by_panels: Vec<f64> =
-        [4, 8, 12].iter().map(|&n| normalised_difference(&resistance(&shape, Ends::Spheroid, n, 10), &reference)).collect();
+    let by_panels: Vec<f64> = [4, 8, 12]
+        .iter()
+        .map(|&n| normalised_difference(&resistance(&shape, Ends::Spheroid, n, 10), &reference))
+        .collect();
     for w in by_panels.windows(2) {
         assert!(w[1] < w[0] / 20.0, "panels: {by_panels:?}");
     }
@@ -42,7 +49,8 @@ fn automatic_resolution_meets_its_tolerance_for_spheroidal_ends() {
     for pitch in [2.4e-6, -2.4e-6, 0.9e-6] {
         let shape = open_coil(pitch);
         for tol in [1e-6, 1e-8] {
-            let p = KrProblem::builder(shape.clone(), A, MU).ends(Ends::Spheroid).tolerance(tol).build().unwrap();
+            let p =
+                KrProblem::builder(shape.clone(), A, MU).ends(Ends::Spheroid).tolerance(tol).build().unwrap();
             assert!(p.resolution().automatic);
             let r = KrSolver::new(&p).unwrap().resistance_matrix([0.0; 3]).unwrap();
             let refined = p.refined().unwrap();
@@ -103,7 +111,12 @@ fn structured_solver_matches_dense() {
             d.solve_rigid([1e-6, 0.0, 2e-6], [0.0, 0.0, 10.0], [0.0; 3]).unwrap(),
         );
         let big = kd.force_density().iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
-        let worst = ks.force_density().iter().flatten().zip(kd.force_density().iter().flatten()).fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
+        let worst = ks
+            .force_density()
+            .iter()
+            .flatten()
+            .zip(kd.force_density().iter().flatten())
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()));
         assert!(worst < 1e-9 * big, "{shape:?}: {worst:e} of {big:e}");
     }
 }
@@ -113,7 +126,10 @@ fn paper_method_agrees_within_its_spread() {
     // docs/sbt.md: the paper's method moves by a few % with N and with the collocation rule
     // (reciprocity error ~ a/R, 4.5 % for the open coil). Compare totals: axial drag and
     // rotation torque of the open and close coils.
-    for helix in [Helix::with_turns(0.22e-6, 2.4e-6, 4.0, A).unwrap(), Helix::with_turns(0.6e-6, 0.5e-6, 11.5, A).unwrap()] {
+    for helix in [
+        Helix::with_turns(0.22e-6, 2.4e-6, 4.0, A).unwrap(),
+        Helix::with_turns(0.6e-6, 0.5e-6, 11.5, A).unwrap(),
+    ] {
         let shape = Shape::Helix { helix, discretisation: CurveDiscretisation::Tangent };
         let kr = KrProblem::builder(shape.clone(), A, MU).tolerance(1e-6).build().unwrap();
         let kr = KrSolver::new(&kr).unwrap().resistance_matrix([0.0; 3]).unwrap();

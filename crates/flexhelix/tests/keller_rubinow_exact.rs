@@ -16,7 +16,8 @@ fn chwang_wu(c: f64, b: f64) -> (f64, f64, f64) {
     let le = ((1.0 + e) / (1.0 - e)).ln();
     let along = 6.0 * PI * MU * c * (8.0 / 3.0) * e.powi(3) / (-2.0 * e + (1.0 + e * e) * le);
     let across = 6.0 * PI * MU * c * (16.0 / 3.0) * e.powi(3) / (2.0 * e + (3.0 * e * e - 1.0) * le);
-    let rot = 8.0 * PI * MU * c.powi(3) * (4.0 / 3.0) * e.powi(3) * (2.0 - e * e) / ((1.0 + e * e) * le - 2.0 * e);
+    let rot =
+        8.0 * PI * MU * c.powi(3) * (4.0 / 3.0) * e.powi(3) * (2.0 - e * e) / ((1.0 + e * e) * le - 2.0 * e);
     (along, across, rot)
 }
 
@@ -36,7 +37,8 @@ fn chwang_wu_formulas_have_the_right_limits() {
 /// Relative errors (along, across, rotation) of the spheroid resistance for slenderness a/L.
 fn spheroid_errors(eps: f64) -> [f64; 3] {
     let l = 1.0;
-    let p = KrProblem::builder(Shape::Straight { length: l }, eps * l, MU).ends(Ends::Spheroid).build().unwrap();
+    let p =
+        KrProblem::builder(Shape::Straight { length: l }, eps * l, MU).ends(Ends::Spheroid).build().unwrap();
     let r = KrSolver::new(&p).unwrap().resistance_matrix([0.0, 0.0, 0.5]).unwrap();
     let (along, across, rot) = chwang_wu(0.5 * l, eps * l);
     [r[2][2] / along - 1.0, r[0][0] / across - 1.0, r[3][3] / rot - 1.0]
@@ -56,7 +58,10 @@ fn prolate_spheroid_matches_chwang_wu_with_error_of_order_eps_squared_log() {
             if k > 0 {
                 let (prev, ratio) = (errs[k - 1][m].abs(), (epss[k - 1] / eps).powi(2));
                 // Falls at least like eps^2 / ln(1/eps)... and at most like eps^2 ln(1/eps)^2.
-                assert!(prev / e.abs() > 0.3 * ratio && prev / e.abs() < 3.0 * ratio, "eps {eps} motion {m}: {prev:e} -> {e:e}");
+                assert!(
+                    prev / e.abs() > 0.3 * ratio && prev / e.abs() < 3.0 * ratio,
+                    "eps {eps} motion {m}: {prev:e} -> {e:e}"
+                );
             }
         }
     }
@@ -112,7 +117,8 @@ fn slender_torus_matches_johnson_wu() {
 fn slender_torus_axial_drag_against_mitchells_exact_values() {
     // Mitchell (2021, Table 2, quoted by Barnett's SBT tests): drag of a torus translating
     // along its axis over that of the sphere of radius R + a, for a/R = 1e-1..1e-5.
-    let exact = [0.7843079118776118, 0.5773112010340116, 0.4410799504734741, 0.3552543625215476, 0.2972352562536550];
+    let exact =
+        [0.7843079118776118, 0.5773112010340116, 0.4410799504734741, 0.3552543625215476, 0.297235256253655];
     let r = 1.0;
     let mut prev = f64::INFINITY;
     for (k, ratio) in exact.iter().enumerate() {
@@ -138,7 +144,10 @@ fn spinning_rod_has_the_rotlet_torque() {
         let a = 1e-8;
         let l = l_over_a * a;
         let cap = cap_over_a * a;
-        let p = KrProblem::builder(Shape::Straight { length: l }, a, MU).ends(Ends::Cap { length: cap }).build().unwrap();
+        let p = KrProblem::builder(Shape::Straight { length: l }, a, MU)
+            .ends(Ends::Cap { length: cap })
+            .build()
+            .unwrap();
         let s = KrSolver::new(&p).unwrap();
         let omega = 2.0 * PI;
         let sol = s.solve_rigid([0.0; 3], [0.0, 0.0, omega], [0.0; 3]).unwrap();
@@ -153,8 +162,13 @@ fn spinning_rod_has_the_rotlet_torque() {
         let n = sol.torque_density_at(0.5 * l);
         assert!((n[2] / (-4.0 * PI * MU * a * a * omega) - 1.0).abs() < 1e-12);
         // Spheroid: Int 4 a^2 s (L - s)/L^2 ds = 2 a^2 L/3.
-        let p = KrProblem::builder(Shape::Straight { length: l }, a, MU).ends(Ends::Spheroid).build().unwrap();
-        let t = KrSolver::new(&p).unwrap().solve_rigid([0.0; 3], [0.0, 0.0, omega], [0.0; 3]).unwrap().total_torque([0.0; 3]);
+        let p =
+            KrProblem::builder(Shape::Straight { length: l }, a, MU).ends(Ends::Spheroid).build().unwrap();
+        let t = KrSolver::new(&p)
+            .unwrap()
+            .solve_rigid([0.0; 3], [0.0, 0.0, omega], [0.0; 3])
+            .unwrap()
+            .total_torque([0.0; 3]);
         assert!((t[2] / (-4.0 * PI * MU * a * a * omega * 2.0 * l / 3.0) - 1.0).abs() < 1e-12);
     }
 }

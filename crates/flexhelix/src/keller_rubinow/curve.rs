@@ -45,7 +45,11 @@ impl Curve {
         };
         let kappa = curve.max_curvature();
         if radius * kappa >= MAX_THICKNESS {
-            return Err(KrError::TooThick { radius, curvature_radius: 1.0 / kappa, max_fraction: MAX_THICKNESS });
+            return Err(KrError::TooThick {
+                radius,
+                curvature_radius: 1.0 / kappa,
+                max_fraction: MAX_THICKNESS,
+            });
         }
         Ok(curve)
     }

@@ -30,10 +30,10 @@ mod solver;
 mod spline;
 mod structured;
 
-pub use curve::{MAX_SPLINE_POINTS, MAX_TURNING_ANGLE, MAX_EDGE_RATIO};
+pub use curve::{MAX_EDGE_RATIO, MAX_SPLINE_POINTS, MAX_TURNING_ANGLE};
 pub use ends::{DEFAULT_CAP_OVER_RADIUS, Ends};
 pub use panels::{MAX_ORDER, MIN_CAP_OVER_RADIUS, MIN_ORDER, MIN_SPACING_OVER_RADIUS, Panel};
-pub use problem::{KrProblem, KrProblemBuilder, Resolution, DEFAULT_TOLERANCE};
+pub use problem::{DEFAULT_TOLERANCE, KrProblem, KrProblemBuilder, Resolution};
 pub use results::KrSolution;
 pub use solver::{KrMethod, KrSolver, assemble_matrix, normalised_difference};
 
@@ -72,9 +72,9 @@ pub enum KrError {
     NotScrewSymmetric,
     #[error("the Keller-Rubinow matrix is singular or not finite (pivot {index} = {pivot:e})")]
     Singular { index: usize, pivot: f64 },
-    #[error("GMRES stopped after {iterations} iterations at relative residual {residual:e} (> {tolerance:e})")]
+    #[error(
+        "GMRES stopped after {iterations} iterations at relative residual {residual:e} (> {tolerance:e})"
+    )]
     NoConvergence { iterations: usize, residual: f64, tolerance: f64 },
 }
 
-#[cfg(test)]
-mod tests;

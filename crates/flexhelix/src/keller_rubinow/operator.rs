@@ -109,8 +109,7 @@ impl Operator {
         let rule = Rule::new(order);
         let length = curve.length();
         let np = panels.len();
-        let mut nodes =
-            Nodes { s: vec![], r: vec![], t: vec![], a2: vec![], w: vec![], c: vec![] };
+        let mut nodes = Nodes { s: vec![], r: vec![], t: vec![], a2: vec![], w: vec![], c: vec![] };
         for p in &panels {
             for (tj, wj) in rule.t.iter().zip(&rule.w) {
                 let s = p.at(*tj);
@@ -142,7 +141,18 @@ impl Operator {
             left_w.push(l.map(|l| weights(p, l, false)));
             right_w.push(r.map(|r| weights(p, r, true)));
         }
-        Operator { self_w: self_weights(&rule), curve, radius, ends, rule, panels, interior, nodes, left_w, right_w }
+        Operator {
+            self_w: self_weights(&rule),
+            curve,
+            radius,
+            ends,
+            rule,
+            panels,
+            interior,
+            nodes,
+            left_w,
+            right_w,
+        }
     }
 
     pub(crate) fn order(&self) -> usize {
@@ -231,8 +241,20 @@ impl Operator {
 
 /// Left and right neighbours of panel p among np (periodic when closed).
 pub(crate) fn neighbours(p: usize, np: usize, closed: bool) -> (Option<usize>, Option<usize>) {
-    let l = if p > 0 { Some(p - 1) } else if closed { Some(np - 1) } else { None };
-    let r = if p + 1 < np { Some(p + 1) } else if closed { Some(0) } else { None };
+    let l = if p > 0 {
+        Some(p - 1)
+    } else if closed {
+        Some(np - 1)
+    } else {
+        None
+    };
+    let r = if p + 1 < np {
+        Some(p + 1)
+    } else if closed {
+        Some(0)
+    } else {
+        None
+    };
     (l, r)
 }
 

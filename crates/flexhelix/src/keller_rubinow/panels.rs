@@ -53,9 +53,8 @@ impl Rule {
         let t: Vec<f64> = nodes.iter().map(|n| n.0).collect();
         let w: Vec<f64> = nodes.iter().map(|n| n.1).collect();
         // lambda_j = 1 / prod_{k != j} (t_j - t_k), rescaled (the scale cancels).
-        let mut bary: Vec<f64> = (0..q)
-            .map(|j| 1.0 / (0..q).filter(|&k| k != j).map(|k| t[j] - t[k]).product::<f64>())
-            .collect();
+        let mut bary: Vec<f64> =
+            (0..q).map(|j| 1.0 / (0..q).filter(|&k| k != j).map(|k| t[j] - t[k]).product::<f64>()).collect();
         let m = bary.iter().fold(0.0_f64, |m, b| m.max(b.abs()));
         bary.iter_mut().for_each(|b| *b /= m);
         Rule { t, w, bary }
@@ -147,14 +146,20 @@ pub(crate) fn layout(
 
 /// Checks the order and every panel outside the caps against the ill-posedness limit
 /// h / q >= MIN_SPACING_OVER_RADIUS a.
-pub(crate) fn check(panels: &[Panel], order: usize, radius: f64, cap: bool, what: &str) -> Result<(), KrError> {
+pub(crate) fn check(
+    panels: &[Panel],
+    order: usize,
+    radius: f64,
+    cap: bool,
+    what: &str,
+) -> Result<(), KrError> {
     if !(MIN_ORDER..=MAX_ORDER).contains(&order) {
         return Err(KrError::BadOrder { order, min: MIN_ORDER, max: MAX_ORDER });
     }
     let inner = if cap && panels.len() > 2 { &panels[1..panels.len() - 1] } else { panels };
     let shortest = inner.iter().map(Panel::length).fold(f64::INFINITY, f64::min);
     let min = MIN_SPACING_OVER_RADIUS * radius * order as f64;
-    if !(shortest >= min * (1.0 - 1e-12)) {
+    if shortest.is_nan() || shortest < min * (1.0 - 1e-12) {
         return Err(KrError::TooFine {
             what: what.to_string(),
             panel: shortest,

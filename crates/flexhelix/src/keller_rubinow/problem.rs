@@ -1,10 +1,10 @@
 //! A Keller–Rubinow problem: centreline, radius profile, viscosity and resolution.
 
+use super::KrError;
 use super::curve::Curve;
 use super::ends::Ends;
 use super::operator::Operator;
 use super::panels::{self, Panel};
-use super::KrError;
 use crate::sbt::Shape;
 use crate::vec3::Vec3;
 use std::sync::Arc;
@@ -96,7 +96,10 @@ impl KrProblemBuilder {
                 if n < min {
                     return Err(KrError::BadPanels {
                         panels: n,
-                        reason: format!("at least {min} panels are needed for a{} filament", if closed { " closed" } else { "n open" }),
+                        reason: format!(
+                            "at least {min} panels are needed for a{} filament",
+                            if closed { " closed" } else { "n open" }
+                        ),
                     });
                 }
                 (n, false)
@@ -105,7 +108,13 @@ impl KrProblemBuilder {
         };
         let min_graded = panels::MIN_SPACING_OVER_RADIUS * self.radius * order as f64;
         let (panel_list, run) = panels::layout(length, cap, interior, curve.knots(), min_graded);
-        panels::check(&panel_list, order, self.radius, cap.is_some(), &format!("panels = {interior}, order = {order}"))?;
+        panels::check(
+            &panel_list,
+            order,
+            self.radius,
+            cap.is_some(),
+            &format!("panels = {interior}, order = {order}"),
+        )?;
         let op = Operator::new(curve.clone(), self.radius, ends, order, panel_list, run);
         if !curve.screw_symmetric() {
             let gap = op.closest_non_local(2.0 * std::f64::consts::PI * self.radius);

@@ -105,7 +105,8 @@ mod tests {
                         .map(|m| {
                             // t^k - ti^k = (t - ti) Sum_m t^m ti^(k-1-m)
                             let right = (1.0 - ti.powi(m as i32 + 1)) / (m as f64 + 1.0);
-                            let left = (ti.powi(m as i32 + 1) - (-1.0_f64).powi(m as i32 + 1)) / (m as f64 + 1.0);
+                            let left =
+                                (ti.powi(m as i32 + 1) - (-1.0_f64).powi(m as i32 + 1)) / (m as f64 + 1.0);
                             ti.powi((k - 1 - m) as i32) * (right - left)
                         })
                         .sum();
@@ -124,7 +125,7 @@ mod tests {
                 let v = near_weights(&rule, tau0);
                 // Int_{-1}^{1} t^k / |t - tau0|, by recursion I_k = c_k + tau0 I_{k-1} for tau0 < -1
                 // (t^k/(t - tau0) = t^{k-1} + tau0 t^{k-1}/(t - tau0)), mirrored for tau0 > 1.
-                let (z, sgn) = if tau0 < -1.0 { (tau0, 1.0) } else { (-tau0, -1.0) };
+                let (z, sgn): (f64, f64) = if tau0 < -1.0 { (tau0, 1.0) } else { (-tau0, -1.0) };
                 let mut ik = ((1.0 - z) / (-1.0 - z)).ln();
                 for k in 0..q {
                     if k > 0 {

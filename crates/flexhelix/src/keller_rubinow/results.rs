@@ -68,7 +68,8 @@ impl KrSolution {
     /// Rotlet torque per length on the filament, N(s) = -4 pi mu a(s)^2 omega_t(s) t(s).
     pub fn torque_density_at(&self, s: f64) -> Vec3 {
         let w = self.interpolate(s, &self.spin, |l, v| l.iter().zip(v).map(|(a, b)| a * b).sum());
-        let a2 = radius_squared(self.op.ends, self.op.radius, self.op.length(), s.clamp(0.0, self.op.length()));
+        let a2 =
+            radius_squared(self.op.ends, self.op.radius, self.op.length(), s.clamp(0.0, self.op.length()));
         scale(-4.0 * PI * self.viscosity * a2 * w, self.op.curve.tangent(s))
     }
 
@@ -134,10 +135,24 @@ impl KrSolution {
                         let s = s0 + 0.5 * h * (tj + 1.0);
                         let tau = 2.0 * (s - panel.start) / panel.length() - 1.0;
                         op.rule.lagrange(tau, &mut l);
-                        let k = l.iter().zip(&self.k[p * q..(p + 1) * q]).fold([0.0; 3], |acc, (a, v)| add(acc, scale(*a, *v)));
-                        let spin: f64 = l.iter().zip(&self.spin[p * q..(p + 1) * q]).map(|(a, v)| a * v).sum();
+                        let k = l
+                            .iter()
+                            .zip(&self.k[p * q..(p + 1) * q])
+                            .fold([0.0; 3], |acc, (a, v)| add(acc, scale(*a, *v)));
+                        let spin: f64 =
+                            l.iter().zip(&self.spin[p * q..(p + 1) * q]).map(|(a, v)| a * v).sum();
                         let a2 = radius_squared(op.ends, op.radius, op.length(), s);
-                        u = add(u, contribution(op.curve.position(s), op.curve.tangent(s), a2, k, spin, 0.5 * h * wj));
+                        u = add(
+                            u,
+                            contribution(
+                                op.curve.position(s),
+                                op.curve.tangent(s),
+                                a2,
+                                k,
+                                spin,
+                                0.5 * h * wj,
+                            ),
+                        );
                     }
                 }
             }

@@ -154,7 +154,6 @@ fn factor(problem: &KrProblem) -> Result<PartialPivLu<f64>, KrError> {
 }
 
 impl KrSolver {
-
     pub fn method(&self) -> KrMethod {
         match self.backend {
             Backend::Dense(_) => KrMethod::Dense,
@@ -203,7 +202,8 @@ impl KrSolver {
                     }
                 }
                 if failed {
-                    let lu = fallback.get_or_init(|| factor(&self.problem)).as_ref().map_err(|e| e.clone())?;
+                    let lu =
+                        fallback.get_or_init(|| factor(&self.problem)).as_ref().map_err(|e| e.clone())?;
                     columns.clone_from_slice(&saved);
                     dense(lu, columns);
                     self.fell_back.store(true, Ordering::Relaxed);

@@ -37,11 +37,7 @@ impl Spline {
         }
         let h: Vec<f64> = (0..n).map(|k| u[k + 1] - u[k]).collect();
         let slope = |k: usize| scale(1.0 / h[k], sub(p[k + 1], p[k]));
-        let m = if closed {
-            periodic_moments(&h, &slope)
-        } else {
-            not_a_knot_moments(&h, &slope)
-        };
+        let m = if closed { periodic_moments(&h, &slope) } else { not_a_knot_moments(&h, &slope) };
         let mut spline = Spline { points: p, u, m, s: vec![0.0], closed };
         for k in 0..n {
             let len = spline.arc(k, spline.u[k + 1]);
@@ -81,7 +77,13 @@ impl Spline {
     fn deriv(&self, k: usize, u: f64) -> Vec3 {
         let (a, b, h) = self.interval(k, u);
         let chord = scale(1.0 / h, sub(self.points[k + 1], self.points[k]));
-        add(chord, add(scale(-(3.0 * a * a - 1.0) * h / 6.0, self.m[k]), scale((3.0 * b * b - 1.0) * h / 6.0, self.m[k + 1])))
+        add(
+            chord,
+            add(
+                scale(-(3.0 * a * a - 1.0) * h / 6.0, self.m[k]),
+                scale((3.0 * b * b - 1.0) * h / 6.0, self.m[k + 1]),
+            ),
+        )
     }
 
     /// d^2 r/du^2 on interval k.
@@ -284,8 +286,10 @@ mod tests {
     fn periodic_spline_through_a_circle_has_unit_speed_and_converges_at_fourth_order() {
         let mut errs = Vec::new();
         for n in [16, 32, 64] {
-            let pts: Vec<Vec3> =
-                (0..n).map(|k| (2.0 * PI * k as f64 / n as f64).sin_cos()).map(|(s, c)| [c, s, 0.0]).collect();
+            let pts: Vec<Vec3> = (0..n)
+                .map(|k| (2.0 * PI * k as f64 / n as f64).sin_cos())
+                .map(|(s, c)| [c, s, 0.0])
+                .collect();
             let sp = Spline::new(&pts, true).unwrap();
             assert!((sp.length() - 2.0 * PI).abs() < 1e-3);
             let mut e: f64 = 0.0;

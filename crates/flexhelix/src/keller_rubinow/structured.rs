@@ -66,7 +66,7 @@ fn invert_complex(a: &[C64], b: usize) -> Option<Vec<C64>> {
     let scale = m.iter().map(|z| z.norm()).fold(0.0, f64::max);
     for col in 0..b {
         let piv = (col..b).max_by(|&x, &y| m[x * b + col].norm().total_cmp(&m[y * b + col].norm()))?;
-        if !(m[piv * b + col].norm() > 1e-14 * scale) {
+        if m[piv * b + col].norm().is_nan() || m[piv * b + col].norm() <= 1e-14 * scale {
             return None;
         }
         if piv != col {
@@ -98,7 +98,11 @@ fn invert_complex(a: &[C64], b: usize) -> Option<Vec<C64>> {
 
 impl std::fmt::Debug for Structured {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Structured").field("n", &self.n).field("q", &self.q).field("p", &self.p).finish_non_exhaustive()
+        f.debug_struct("Structured")
+            .field("n", &self.n)
+            .field("q", &self.q)
+            .field("p", &self.p)
+            .finish_non_exhaustive()
     }
 }
 
@@ -238,7 +242,8 @@ impl Structured {
                 for ps in 0..np {
                     let blk = panel_block(pt, ps);
                     for row in 0..b {
-                        r[row * 3 * n + ps * b..row * 3 * n + (ps + 1) * b].copy_from_slice(&blk[row * b..(row + 1) * b]);
+                        r[row * 3 * n + ps * b..row * 3 * n + (ps + 1) * b]
+                            .copy_from_slice(&blk[row * b..(row + 1) * b]);
                     }
                 }
                 r
@@ -254,7 +259,8 @@ impl Structured {
                 for (k, &ps) in end_panels.iter().enumerate() {
                     let blk = panel_block(pt, ps);
                     for row in 0..b {
-                        r[row * 3 * ne + k * b..row * 3 * ne + (k + 1) * b].copy_from_slice(&blk[row * b..(row + 1) * b]);
+                        r[row * 3 * ne + k * b..row * 3 * ne + (k + 1) * b]
+                            .copy_from_slice(&blk[row * b..(row + 1) * b]);
                     }
                 }
                 r
@@ -283,7 +289,24 @@ impl Structured {
             }
             jacobi.push((pp, invert(&blk)?));
         }
-        Ok(Structured { n, q, run, frames, p, hat, fwd, inv, delta, end_nodes, end_rows, end_cols, jacobi, strang, fwd_m, inv_m })
+        Ok(Structured {
+            n,
+            q,
+            run,
+            frames,
+            p,
+            hat,
+            fwd,
+            inv,
+            delta,
+            end_nodes,
+            end_rows,
+            end_cols,
+            jacobi,
+            strang,
+            fwd_m,
+            inv_m,
+        })
     }
 
     /// y = B x (frame components, node-major).
@@ -300,7 +323,8 @@ impl Structured {
                 buf[e * p + k] = C64::new(x[off + k * b + e], 0.0);
             }
         }
-        let mut scratch = vec![zero; self.fwd.get_inplace_scratch_len().max(self.inv.get_inplace_scratch_len())];
+        let mut scratch =
+            vec![zero; self.fwd.get_inplace_scratch_len().max(self.inv.get_inplace_scratch_len())];
         for e in 0..b {
             self.fwd.process_with_scratch(&mut buf[e * p..(e + 1) * p], &mut scratch);
         }
@@ -340,7 +364,8 @@ impl Structured {
         let ne = self.end_nodes.len();
         if ne > 0 {
             let dim = 3 * self.n;
-            let xe: Vec<f64> = self.end_nodes.iter().flat_map(|&i| [x[3 * i], x[3 * i + 1], x[3 * i + 2]]).collect();
+            let xe: Vec<f64> =
+                self.end_nodes.iter().flat_map(|&i| [x[3 * i], x[3 * i + 1], x[3 * i + 2]]).collect();
             for (k, row) in self.end_cols.chunks_exact(3 * ne).enumerate() {
                 y[off + k] += row.iter().zip(&xe).map(|(a, v)| a * v).sum::<f64>();
             }
@@ -371,7 +396,8 @@ impl Structured {
                 buf[e * m + k] = C64::new(x[off + k * b + e], 0.0);
             }
         }
-        let mut scratch = vec![zero; self.fwd_m.get_inplace_scratch_len().max(self.inv_m.get_inplace_scratch_len())];
+        let mut scratch =
+            vec![zero; self.fwd_m.get_inplace_scratch_len().max(self.inv_m.get_inplace_scratch_len())];
         for e in 0..b {
             self.fwd_m.process_with_scratch(&mut buf[e * m..(e + 1) * m], &mut scratch);
         }
