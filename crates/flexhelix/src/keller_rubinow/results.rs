@@ -160,6 +160,43 @@ impl KrSolution {
         scale(c, u)
     }
 
+    /// Means of K over `n` equal segments of [0, L], exact for the panel interpolant (each
+    /// segment-panel overlap integrated by q-point Gauss–Legendre): the total force and its
+    /// first moments are kept to rounding and O((L/n)^2).
+    pub fn segment_means(&self, n: usize) -> Vec<Vec3> {
+        let op = &self.op;
+        let l = op.length();
+        let q = op.order();
+        let h = l / n as f64;
+        let mut out = vec![[0.0; 3]; n];
+        let mut lag = vec![0.0; q];
+        for (p, panel) in op.panels.iter().enumerate() {
+            let k0 = ((panel.start / h).floor() as usize).min(n - 1);
+            let k1 = ((panel.end / h).ceil() as usize).min(n);
+            for (k, o) in out.iter_mut().enumerate().take(k1).skip(k0) {
+                let (a, b) = ((k as f64 * h).max(panel.start), ((k + 1) as f64 * h).min(panel.end));
+                if b <= a {
+                    continue;
+                }
+                for (tj, wj) in op.rule.t.iter().zip(&op.rule.w) {
+                    let s = 0.5 * (a + b) + 0.5 * (b - a) * tj;
+                    op.rule.lagrange(2.0 * (s - panel.start) / panel.length() - 1.0, &mut lag);
+                    let kv = lag.iter().zip(&self.k[p * q..(p + 1) * q]).fold([0.0; 3], |acc, (c, v)| add(acc, scale(*c, *v)));
+                    *o = add(*o, scale(0.5 * (b - a) * wj / h, kv));
+                }
+            }
+        }
+        out
+    }
+
+    /// The force density as a rod load, piecewise constant on `n` equal segments
+    /// ([`Self::segment_means`]; the rod integrates these exactly). Preferred for the rod: the
+    /// interpolant of [`Self::as_distributed`] is only accurate where the rod's quadrature
+    /// respects the panel breakpoints.
+    pub fn as_piecewise(&self, n: usize) -> Distributed {
+        Distributed::piecewise(Basis::Lab, self.segment_means(n))
+    }
+
     /// The force density as a rod load (`loads::Distributed`, lab components, evaluated by panel
     /// interpolation). For [`crate::LinearRod::solve`] with a helix of the same length.
     pub fn as_distributed(&self) -> Distributed {
