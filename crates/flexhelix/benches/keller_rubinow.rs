@@ -11,7 +11,10 @@ const MU: f64 = 1e-3;
 const A: f64 = 0.01e-6;
 
 fn shape(radius: f64, pitch: f64, turns: f64) -> Shape {
-    Shape::Helix { helix: Helix::with_turns(radius, pitch, turns, A).unwrap(), discretisation: CurveDiscretisation::Tangent }
+    Shape::Helix {
+        helix: Helix::with_turns(radius, pitch, turns, A).unwrap(),
+        discretisation: CurveDiscretisation::Tangent,
+    }
 }
 
 /// Axial-flow force density: build, solver, one solve.
@@ -33,10 +36,11 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("keller_rubinow");
     g.sample_size(10);
     for (name, ends) in [("caps", Ends::default_cap(A)), ("spheroid", Ends::Spheroid)] {
-        g.bench_function(format!("close_coil_axial_1e-6_{name}"), |b| b.iter(|| black_box(axial(&close, ends, 1e-6))));
-        g.bench_function(format!("open_coil_axial_1e-6_{name}"), |b| b.iter(|| black_box(axial(&open, ends, 1e-6))));
-        g.bench_function(format!("close_coil_resistance_1e-6_{name}"), |b| {
-            b.iter(|| black_box(resistance(&close, ends, 1e-6)))
+        g.bench_function(format!("close_coil_axial_1e-6_{name}"), |b| {
+            b.iter(|| black_box(axial(&close, ends, 1e-6)))
+        });
+        g.bench_function(format!("open_coil_axial_1e-6_{name}"), |b| {
+            b.iter(|| black_box(axial(&open, ends, 1e-6)))
         });
         g.bench_function(format!("open_coil_resistance_1e-6_{name}"), |b| {
             b.iter(|| black_box(resistance(&open, ends, 1e-6)))

@@ -10,7 +10,8 @@ use std::f64::consts::PI;
 const MU: f64 = 1e-3;
 
 fn ring_polyline(n: usize, r: f64) -> Shape {
-    let points = (0..n).map(|k| 2.0 * PI * k as f64 / n as f64).map(|t| [r * t.cos(), r * t.sin(), 0.0]).collect();
+    let points =
+        (0..n).map(|k| 2.0 * PI * k as f64 / n as f64).map(|t| [r * t.cos(), r * t.sin(), 0.0]).collect();
     Shape::Polyline { points, closed: true }
 }
 
@@ -18,7 +19,10 @@ fn ring_polyline(n: usize, r: f64) -> Shape {
 fn periodic_spline_through_a_ring_converges_to_the_ring() {
     let (r, a) = (1e-6, 1e-8);
     let ring = Shape::Ring { radius: r, discretisation: CurveDiscretisation::Tangent };
-    let exact = KrSolver::new(&KrProblem::builder(ring, a, MU).build().unwrap()).unwrap().resistance_matrix([0.0; 3]).unwrap();
+    let exact = KrSolver::new(&KrProblem::builder(ring, a, MU).build().unwrap())
+        .unwrap()
+        .resistance_matrix([0.0; 3])
+        .unwrap();
     let mut prev = f64::INFINITY;
     // Measured: 24, 48, 96 points: 1.7e-5, 1.1e-6, 2.9e-8 (fourth order or better).
     for n in [24, 48, 96] {
@@ -38,7 +42,10 @@ fn open_spline_through_helix_points_approaches_the_helix() {
     let a = 0.01e-6;
     let helix = Helix::with_turns(0.22e-6, 2.4e-6, 2.0, a).unwrap();
     let shape = Shape::Helix { helix, discretisation: CurveDiscretisation::Tangent };
-    let exact = KrSolver::new(&KrProblem::builder(shape, a, MU).build().unwrap()).unwrap().resistance_matrix([0.0; 3]).unwrap();
+    let exact = KrSolver::new(&KrProblem::builder(shape, a, MU).build().unwrap())
+        .unwrap()
+        .resistance_matrix([0.0; 3])
+        .unwrap();
     let n = 64;
     let points = (0..=n).map(|k| helix.position(helix.length() * k as f64 / n as f64)).collect();
     let p = KrProblem::builder(Shape::Polyline { points, closed: false }, a, MU).build().unwrap();
@@ -51,13 +58,19 @@ fn open_spline_through_helix_points_approaches_the_helix() {
 #[test]
 fn kinked_coarse_or_self_touching_polylines_are_refused() {
     let a = 1e-8;
-    let kinked = Shape::Polyline { points: vec![[0.0; 3], [1e-6, 0.0, 0.0], [1e-6, 1e-6, 0.0], [2e-6, 1e-6, 0.0]], closed: false };
+    let kinked = Shape::Polyline {
+        points: vec![[0.0; 3], [1e-6, 0.0, 0.0], [1e-6, 1e-6, 0.0], [2e-6, 1e-6, 0.0]],
+        closed: false,
+    };
     let e = KrProblem::builder(kinked, a, MU).build().unwrap_err();
     assert!(matches!(&e, KrError::BadPolyline { reason } if reason.contains("turns by 90.0 deg")), "{e}");
     let coarse = ring_polyline(6, 1e-6);
     assert!(matches!(KrProblem::builder(coarse, a, MU).build(), Err(KrError::BadPolyline { .. })));
-    let uneven = Shape::Polyline { points: vec![[0.0; 3], [1e-6, 0.0, 0.0], [1.1e-6, 0.0, 0.0]], closed: false };
-    assert!(matches!(KrProblem::builder(uneven, a, MU).build(), Err(KrError::BadPolyline { reason }) if reason.contains("factor")));
+    let uneven =
+        Shape::Polyline { points: vec![[0.0; 3], [1e-6, 0.0, 0.0], [1.1e-6, 0.0, 0.0]], closed: false };
+    assert!(
+        matches!(KrProblem::builder(uneven, a, MU).build(), Err(KrError::BadPolyline { reason }) if reason.contains("factor"))
+    );
     let repeated = Shape::Polyline { points: vec![[0.0; 3], [0.0; 3], [1e-6, 0.0, 0.0]], closed: false };
     assert!(matches!(KrProblem::builder(repeated, a, MU).build(), Err(KrError::BadPolyline { .. })));
     // A flat closed loop whose sides nearly touch (refused for its curvature at the tips).
@@ -75,18 +88,40 @@ fn resolution_finer_than_the_radius_is_refused() {
     let a = 1e-8;
     let shape = Shape::Straight { length: 1e-6 };
     // 1 um / 20 panels = 5a per panel with 10 nodes: spacing 0.5 a.
-    let e = KrProblem::builder(shape.clone(), a, MU).ends(Ends::Spheroid).panels(20).order(10).build().unwrap_err();
+    let e = KrProblem::builder(shape.clone(), a, MU)
+        .ends(Ends::Spheroid)
+        .panels(20)
+        .order(10)
+        .build()
+        .unwrap_err();
     assert!(matches!(e, KrError::TooFine { order: 10, .. }), "{e}");
     assert!(e.to_string().contains("ill-posed") && e.to_string().contains("`panels`"));
-    assert!(KrProblem::builder(shape.clone(), a, MU).ends(Ends::Spheroid).panels(10).order(10).build().is_ok());
+    assert!(
+        KrProblem::builder(shape.clone(), a, MU).ends(Ends::Spheroid).panels(10).order(10).build().is_ok()
+    );
     let e = KrProblem::builder(shape.clone(), a, MU).ends(Ends::Cap { length: a }).build().unwrap_err();
     assert!(matches!(e, KrError::BadEnds { name: "cap_length", .. }), "{e}");
-    assert!(matches!(KrProblem::builder(shape.clone(), a, MU).order(40).build(), Err(KrError::BadOrder { order: 40, .. })));
-    assert!(matches!(KrProblem::builder(shape.clone(), -a, MU).build(), Err(KrError::NotPositive { name: "filament_radius", .. })));
-    assert!(matches!(KrProblem::builder(shape.clone(), a, f64::NAN).build(), Err(KrError::NotPositive { name: "viscosity", .. })));
-    assert!(matches!(KrProblem::builder(shape, a, MU).tolerance(0.5).build(), Err(KrError::BadTolerance { .. })));
+    assert!(matches!(
+        KrProblem::builder(shape.clone(), a, MU).order(40).build(),
+        Err(KrError::BadOrder { order: 40, .. })
+    ));
+    assert!(matches!(
+        KrProblem::builder(shape.clone(), -a, MU).build(),
+        Err(KrError::NotPositive { name: "filament_radius", .. })
+    ));
+    assert!(matches!(
+        KrProblem::builder(shape.clone(), a, f64::NAN).build(),
+        Err(KrError::NotPositive { name: "viscosity", .. })
+    ));
+    assert!(matches!(
+        KrProblem::builder(shape, a, MU).tolerance(0.5).build(),
+        Err(KrError::BadTolerance { .. })
+    ));
     let ring = Shape::Ring { radius: 1e-6, discretisation: CurveDiscretisation::Tangent };
-    assert!(matches!(KrProblem::builder(ring.clone(), a, MU).panels(3).build(), Err(KrError::BadPanels { panels: 3, .. })));
+    assert!(matches!(
+        KrProblem::builder(ring.clone(), a, MU).panels(3).build(),
+        Err(KrError::BadPanels { panels: 3, .. })
+    ));
     assert!(matches!(KrProblem::builder(ring, 0.6e-6, MU).build(), Err(KrError::TooThick { .. })));
 }
 
@@ -98,7 +133,9 @@ fn prescribed_velocities_are_reproduced_and_the_flow_matches_them_on_the_surface
     let p = KrProblem::builder(shape, a, MU).ends(Ends::Spheroid).build().unwrap();
     let s = KrSolver::new(&p).unwrap();
     // An arbitrary smooth velocity field along the centreline.
-    let v = |x: f64, _r: Vec3| -> Vec3 { [1e-6 * (3.0 * x / helix.length()).sin(), 2e-7, -5e-7 * x / helix.length()] };
+    let v = |x: f64, _r: Vec3| -> Vec3 {
+        [1e-6 * (3.0 * x / helix.length()).sin(), 2e-7, -5e-7 * x / helix.length()]
+    };
     let sol = s.solve_velocity_field(v, |_, _| 0.0).unwrap();
     let back = s.velocities_of(sol.force_density()).unwrap();
     for (i, (x, r)) in p.nodes().iter().zip(p.node_positions()).enumerate() {
@@ -142,7 +179,8 @@ fn force_density_loads_the_linear_rod() {
     let smooth = rod.solve(&helix, &Loading::new().with_force_density(sol.as_distributed())).unwrap();
     // Totals of the piecewise load are exact.
     let means = sol.segment_means(4096);
-    let sum: Vec3 = means.iter().fold([0.0; 3], |acc, m| [0, 1, 2].map(|c| acc[c] + m[c] * helix.length() / 4096.0));
+    let sum: Vec3 =
+        means.iter().fold([0.0; 3], |acc, m| [0, 1, 2].map(|c| acc[c] + m[c] * helix.length() / 4096.0));
     assert!(norm(sub(sum, sol.total_force())) < 1e-12 * norm(sol.total_force()));
     // The rod quadrature of the interpolant does not see the panel breakpoints: within 1 %.
     assert!((smooth.dz() / piecewise.dz() - 1.0).abs() < 1e-2, "{} {}", smooth.dz(), piecewise.dz());

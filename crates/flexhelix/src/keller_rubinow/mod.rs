@@ -77,4 +77,3 @@ pub enum KrError {
     )]
     NoConvergence { iterations: usize, residual: f64, tolerance: f64 },
 }
-

@@ -10,7 +10,7 @@
 //! ```text
 //! self panel:  W_ij = Int_{-1}^{1} (l_j(t) - delta_ij) / |t - t_i| dt
 //!              => Int_panel [g(s') - g(s_i)] / |s_i - s'| ds' = Sum_j W_ij g_j,
-//! neighbour:   V_j(tau0) = Int_{-1}^{1} l_j(tau) / |tau - tau0| dtau,  tau0 outside [-1, 1].
+//! neighbour:   V_j = Int_{-1}^{1} l_j(tau) / |tau - tau0| dtau,  tau0 outside [-1, 1].
 //! ```
 //!
 //! W is computed exactly: on [-1, t_i] and [t_i, 1] the divided difference (l_j(t) - l_j(t_i))/(t - t_i)
@@ -44,33 +44,33 @@ pub(crate) fn self_weights(rule: &Rule) -> Vec<f64> {
     w
 }
 
-/// V_j(tau0) = Int_{-1}^{1} l_j(tau) / |tau - tau0| dtau for tau0 outside [-1, 1].
-pub(crate) fn near_weights(rule: &Rule, tau0: f64) -> Vec<f64> {
-    let q = rule.order();
-    if tau0 > 1.0 {
+/// V_j = Int_{-1}^{1} l_j(tau) / |tau - tau0| dtau for a pole at distance `delta` > 0 beyond the
+/// end tau = -1 (`pole_left`) or tau = 1. The gap is given, not tau0, so that no digits are lost
+/// to cancellation near the pole.
+pub(crate) fn near_weights(rule: &Rule, delta: f64, pole_left: bool) -> Vec<f64> {
+    if !pole_left {
         // l_j(-tau) = l_{q-1-j}(tau) (symmetric nodes).
-        let mut v = near_weights(rule, -tau0);
+        let mut v = near_weights(rule, delta, true);
         v.reverse();
         return v;
     }
-    debug_assert!(tau0 < -1.0);
+    let q = rule.order();
     let gauss = Rule::new(16);
-    let delta = -1.0 - tau0;
     let mut v = vec![0.0; q];
     let mut l = vec![0.0; q];
-    let mut lo = -1.0;
-    let mut len = delta.min(2.0);
-    while lo < 1.0 {
-        let hi = (lo + len).min(1.0);
+    // u = tau - tau0, from delta to 2 + delta in intervals [u0, 2 u0].
+    let end = 2.0 + delta;
+    let mut lo = delta;
+    while lo < end {
+        let hi = (2.0 * lo).min(end);
         let half = 0.5 * (hi - lo);
         for (x, wx) in gauss.t.iter().zip(&gauss.w) {
-            let tau = lo + half * (x + 1.0);
-            rule.lagrange(tau, &mut l);
-            let k = half * wx / (tau - tau0);
+            let u = lo + half * (x + 1.0);
+            rule.lagrange(-1.0 + (u - delta), &mut l);
+            let k = half * wx / u;
             v.iter_mut().zip(&l).for_each(|(vj, lj)| *vj += k * lj);
         }
         lo = hi;
-        len = hi - tau0;
     }
     v
 }
@@ -82,8 +82,12 @@ pub(crate) fn neighbour_weights(rule: &Rule, h1: f64, h2: f64, right: bool) -> V
     let rho = h1 / h2;
     let mut out = Vec::with_capacity(q * q);
     for &ti in &rule.t {
-        let tau0 = if right { -1.0 - rho * (1.0 - ti) } else { 1.0 + rho * (1.0 + ti) };
-        out.extend(near_weights(rule, tau0));
+        // Source on the right: the pole sits rho (1 - t_i) left of its end tau = -1.
+        out.extend(if right {
+            near_weights(rule, rho * (1.0 - ti), true)
+        } else {
+            near_weights(rule, rho * (1.0 + ti), false)
+        });
     }
     out
 }
@@ -121,23 +125,34 @@ mod tests {
     fn near_weights_integrate_polynomials_over_a_distant_pole() {
         for q in [4, 12, 20] {
             let rule = Rule::new(q);
-            for tau0 in [-1.0 - 1e-9, -1.001, -1.3, -3.0, 1.0 + 1e-6, 2.5] {
-                let v = near_weights(&rule, tau0);
-                // Int_{-1}^{1} t^k / |t - tau0|, by recursion I_k = c_k + tau0 I_{k-1} for tau0 < -1
-                // (t^k/(t - tau0) = t^{k-1} + tau0 t^{k-1}/(t - tau0)), mirrored for tau0 > 1.
-                let (z, sgn): (f64, f64) = if tau0 < -1.0 { (tau0, 1.0) } else { (-tau0, -1.0) };
-                let mut ik = ((1.0 - z) / (-1.0 - z)).ln();
-                for k in 0..q {
+            for (delta, left) in
+                [(1e-6, true), (1e-3, true), (0.3, true), (2.0, true), (1e-6, false), (1.5, false)]
+            {
+                let v = near_weights(&rule, delta, left);
+                // Int_{-1}^{1} t^k / |t - tau0|: for the pole at z = -1 - delta,
+                // I_k = c_k + z I_{k-1} (t^k/(t - z) = t^{k-1} + z t^{k-1}/(t - z)), mirrored
+                // (t -> -t) for the pole on the right. The recursion grows like |z|^k: k <= 8.
+                let z = -1.0 - delta;
+                let sgn: f64 = if left { 1.0 } else { -1.0 };
+                let i0 = ((2.0 + delta) / delta).ln();
+                let mut ik = i0;
+                for k in 0..q.min(9) {
                     if k > 0 {
                         let c = (1.0 - (-1.0_f64).powi(k as i32)) / k as f64;
                         ik = c + z * ik;
                     }
                     let exact = ik * sgn.powi(k as i32);
                     let got: f64 = (0..q).map(|j| v[j] * rule.t[j].powi(k as i32)).sum();
-                    let scale = ((1.0 - z) / (-1.0 - z)).ln().max(1.0);
-                    assert!((got - exact).abs() < 1e-12 * scale, "q {q} tau0 {tau0} k {k}: {got} vs {exact}");
+                    assert!(
+                        (got - exact).abs() < 1e-12 * i0.max(1.0),
+                        "q {q} delta {delta} k {k}: {got} vs {exact}"
+                    );
                 }
             }
+            // A pole 1e-12 from the end: the sum ln((2 + delta)/delta) to rounding.
+            let v = near_weights(&rule, 1e-12, true);
+            let exact = (2.0e12_f64 + 1.0).ln();
+            assert!((v.iter().sum::<f64>() / exact - 1.0).abs() < 1e-14);
         }
     }
 }

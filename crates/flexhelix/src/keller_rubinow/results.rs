@@ -181,7 +181,10 @@ impl KrSolution {
                 for (tj, wj) in op.rule.t.iter().zip(&op.rule.w) {
                     let s = 0.5 * (a + b) + 0.5 * (b - a) * tj;
                     op.rule.lagrange(2.0 * (s - panel.start) / panel.length() - 1.0, &mut lag);
-                    let kv = lag.iter().zip(&self.k[p * q..(p + 1) * q]).fold([0.0; 3], |acc, (c, v)| add(acc, scale(*c, *v)));
+                    let kv = lag
+                        .iter()
+                        .zip(&self.k[p * q..(p + 1) * q])
+                        .fold([0.0; 3], |acc, (c, v)| add(acc, scale(*c, *v)));
                     *o = add(*o, scale(0.5 * (b - a) * wj / h, kv));
                 }
             }

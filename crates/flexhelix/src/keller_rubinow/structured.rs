@@ -14,8 +14,9 @@
 //!
 //! B kappa = R^T b is solved by GMRES, right-preconditioned by Strang's block-circulant
 //! approximation of T (c_k = T_k for k <= m/2, T_{k-m} beyond; exact for a ring), inverted
-//! frequency by frequency, on the interior, and by the inverse diagonal panel blocks on the end
-//! panels; K = R kappa.
+//! frequency by frequency, on the interior, overwritten near each open end by the exact solve of
+//! B restricted to the end panels and the first `OVERLAP` interior panels (restricted additive
+//! Schwarz); K = R kappa.
 
 use super::KrError;
 use super::operator::Operator;
@@ -27,6 +28,9 @@ use rayon::prelude::*;
 use rustfft::num_complex::Complex64 as C64;
 use rustfft::{Fft, FftPlanner};
 use std::sync::Arc;
+
+/// Interior panels added to each end region of the preconditioner.
+const OVERLAP: usize = 3;
 
 pub(crate) struct Structured {
     n: usize,
@@ -48,8 +52,9 @@ pub(crate) struct Structured {
     end_rows: Vec<f64>,
     /// B columns of the end nodes for interior rows, (3 n_int) x (3 n_e), row-major.
     end_cols: Vec<f64>,
-    /// Inverse diagonal panel blocks (3q x 3q, row-major) of the end panels.
-    jacobi: Vec<(usize, Vec<f64>)>,
+    /// End regions of the preconditioner: panels, how many of them (from the end) take the
+    /// region's solution, and the inverse of B restricted to them (row-major).
+    regions: Vec<(Vec<usize>, Vec<usize>, Vec<f64>)>,
     /// Inverse DFT blocks of the Strang circulant, per frequency (b x b row-major).
     strang: Vec<Vec<C64>>,
     fwd_m: Arc<dyn Fft<f64>>,
@@ -267,27 +272,37 @@ impl Structured {
             })
             .collect();
         let end_cols: Vec<f64> = cols.concat();
-        // Block Jacobi on the end panels.
-        let invert = |blk: &[f64]| -> Result<Vec<f64>, KrError> {
-            let a = Mat::<f64>::from_fn(b, b, |r, c| blk[r * b + c]);
+        // End regions: end panels plus OVERLAP interior panels, exact dense inverse.
+        let invert = |panels: &[usize]| -> Result<Vec<f64>, KrError> {
+            let k = panels.len();
+            let dim = k * b;
+            let blocks: Vec<Vec<Vec<f64>>> =
+                panels.par_iter().map(|&pt| panels.iter().map(|&ps| panel_block(pt, ps)).collect()).collect();
+            let a = Mat::<f64>::from_fn(dim, dim, |r, c| blocks[r / b][c / b][(r % b) * b + c % b]);
             let lu = a.partial_piv_lu();
             let u = lu.U();
-            for i in 0..b {
+            for i in 0..dim {
                 if !(u[(i, i)].is_finite() && u[(i, i)] != 0.0) {
                     return Err(KrError::Singular { index: i, pivot: u[(i, i)] });
                 }
             }
             let inv = faer::linalg::solvers::DenseSolveCore::inverse(&lu);
-            Ok((0..b * b).map(|k| inv[(k / b, k % b)]).collect())
+            Ok((0..dim * dim).map(|x| inv[(x / dim, x % dim)]).collect())
         };
-        let mut jacobi = Vec::with_capacity(end_panels.len());
-        for (k, &pp) in end_panels.iter().enumerate() {
-            let mut blk = vec![0.0; b * b];
-            for row in 0..b {
-                let src = &end_rows[(k * b + row) * 3 * n + pp * b..(k * b + row) * 3 * n + (pp + 1) * b];
-                blk[row * b..(row + 1) * b].copy_from_slice(src);
+        let mut regions = Vec::new();
+        if !op.closed() {
+            let over = OVERLAP.min(m / 2);
+            let left: Vec<usize> = (0..run.start + over).collect();
+            let right: Vec<usize> = (run.end - over..np).collect();
+            for (panels, keep) in [
+                (left.clone(), left[..left.len().saturating_sub(1)].to_vec()),
+                (right.clone(), right[1.min(right.len())..].to_vec()),
+            ] {
+                if !keep.is_empty() {
+                    let inv = invert(&panels)?;
+                    regions.push((panels, keep, inv));
+                }
             }
-            jacobi.push((pp, invert(&blk)?));
         }
         Ok(Structured {
             n,
@@ -302,7 +317,7 @@ impl Structured {
             end_nodes,
             end_rows,
             end_cols,
-            jacobi,
+            regions,
             strang,
             fwd_m,
             inv_m,
@@ -381,12 +396,6 @@ impl Structured {
 
     fn precondition(&self, x: &[f64], y: &mut [f64]) {
         let b = 3 * self.q;
-        for (pp, inv) in &self.jacobi {
-            let (xs, ys) = (&x[pp * b..(pp + 1) * b], &mut y[pp * b..(pp + 1) * b]);
-            for r in 0..b {
-                ys[r] = inv[r * b..(r + 1) * b].iter().zip(xs).map(|(a, v)| a * v).sum();
-            }
-        }
         let m = self.run.len();
         let off = self.run.start * b;
         let zero = C64::new(0.0, 0.0);
@@ -418,6 +427,20 @@ impl Structured {
         for k in 0..m {
             for e in 0..b {
                 y[off + k * b + e] = buf[e * m + k].re * scale;
+            }
+        }
+        for (panels, keep, inv) in &self.regions {
+            let xs: Vec<f64> =
+                panels.iter().flat_map(|&pp| x[pp * b..(pp + 1) * b].iter().copied()).collect();
+            let dim = xs.len();
+            for (k, &pp) in panels.iter().enumerate() {
+                if keep.contains(&pp) {
+                    for r in 0..b {
+                        let row = k * b + r;
+                        y[pp * b + r] =
+                            inv[row * dim..(row + 1) * dim].iter().zip(&xs).map(|(a, v)| a * v).sum();
+                    }
+                }
             }
         }
     }
