@@ -42,6 +42,9 @@ fn benches(c: &mut Criterion) {
         g.bench_function(format!("open_coil_axial_1e-6_{name}"), |b| {
             b.iter(|| black_box(axial(&open, ends, 1e-6)))
         });
+        g.bench_function(format!("close_coil_resistance_1e-6_{name}"), |b| {
+            b.iter(|| black_box(resistance(&close, ends, 1e-6)))
+        });
         g.bench_function(format!("open_coil_resistance_1e-6_{name}"), |b| {
             b.iter(|| black_box(resistance(&open, ends, 1e-6)))
         });

@@ -150,14 +150,15 @@ fn prescribed_velocities_are_reproduced_and_the_flow_matches_them_on_the_surface
     for k in 0..8 {
         let (sn, cs) = (2.0 * PI * k as f64 / 8.0).sin_cos();
         let x = [0, 1, 2].map(|c| f.t[c] * 0.0 + helix.position(sm)[c] + a * (cs * f.n[c] + sn * f.b[c]));
-        let u = sol.flow(x);
+        let u = sol.flow(x).unwrap();
         worst = worst.max(norm(sub(u, v(sm, x))) / norm(v(sm, x)));
     }
     assert!(worst < 0.1, "{worst}");
     // Far field: a Stokeslet of the total force on the fluid (-sum K).
     let total = sol.total_force();
     let far = [0.0, 0.0, 1000.0 * helix.length()];
-    let u = sol.flow(far);
+    let u = sol.flow(far).unwrap();
+    assert!(sol.flow(helix.position(0.3 * helix.length())).is_err());
     let d = norm(far);
     let expect = [0, 1, 2].map(|c| -total[c] / (8.0 * PI * MU * d) * if c == 2 { 2.0 } else { 1.0 });
     assert!(norm(sub(u, expect)) < 2e-3 * norm(expect), "{u:?} vs {expect:?}");

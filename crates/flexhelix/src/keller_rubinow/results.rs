@@ -102,14 +102,17 @@ impl KrSolution {
     /// u = (1/(8 pi mu)) Int [G F + (a^2/2) D (I - t t) F] ds + rotlet
     /// (a^2 omega_t / 2) Int t x y / |y|^3 ds, with F = -K and y = x - r(s).
     /// Panels nearer to x than their length are integrated on subdivided panels (K
-    /// interpolated), so x may be as close as the surface.
-    pub fn flow(&self, x: Vec3) -> Vec3 {
+    /// interpolated), so x may be as close as the surface. Err(NonFinite) for a point within
+    /// a/2 of the centreline (inside the filament) or a non-finite result.
+    pub fn flow(&self, x: Vec3) -> Result<Vec3, super::KrError> {
         let op = &self.op;
         let q = op.order();
         let n = &op.nodes;
         let c = 1.0 / (8.0 * PI * self.viscosity);
+        let inside = std::cell::Cell::new(f64::INFINITY);
         let contribution = |r: Vec3, t: Vec3, a2: f64, k: Vec3, spin: f64, w: f64| -> Vec3 {
             let y = sub(x, r);
+            inside.set(inside.get().min(dot(y, y) / op.radius.powi(2)));
             let f = scale(-1.0, k);
             let fp = sub(f, scale(dot(f, t), t));
             let u = add(mat_vec(&stokeslet(y), f), scale(0.5 * a2, mat_vec(&doublet(y), fp)));
@@ -157,7 +160,20 @@ impl KrSolution {
                 }
             }
         }
-        scale(c, u)
+        let u = scale(c, u);
+        // Nearest sample within a/2 of the centreline: x is inside the filament.
+        if inside.get() < 0.25 {
+            return Err(super::KrError::NonFinite {
+                what: format!(
+                    "flow at {x:?}: the point is inside the filament (within a/2 of the centreline)"
+                ),
+            });
+        }
+        if crate::vec3::is_finite(u) {
+            Ok(u)
+        } else {
+            Err(super::KrError::NonFinite { what: format!("flow at {x:?} (on the centreline?)") })
+        }
     }
 
     /// Means of K over `n` equal segments of [0, L], exact for the panel interpolant (each

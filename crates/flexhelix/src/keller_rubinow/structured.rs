@@ -295,8 +295,8 @@ impl Structured {
             let left: Vec<usize> = (0..run.start + over).collect();
             let right: Vec<usize> = (run.end - over..np).collect();
             for (panels, keep) in [
-                (left.clone(), left[..left.len().saturating_sub(1)].to_vec()),
-                (right.clone(), right[1.min(right.len())..].to_vec()),
+                (left.clone(), left[..left.len() - usize::from(over > 0 && !left.is_empty())].to_vec()),
+                (right.clone(), right[usize::from(over > 0 && !right.is_empty())..].to_vec()),
             ] {
                 if !keep.is_empty() {
                     let inv = invert(&panels)?;
@@ -399,6 +399,7 @@ impl Structured {
         let m = self.run.len();
         let off = self.run.start * b;
         let zero = C64::new(0.0, 0.0);
+        y.iter_mut().for_each(|v| *v = 0.0);
         let mut buf = vec![zero; b * m];
         for k in 0..m {
             for e in 0..b {
