@@ -78,11 +78,14 @@ fn resistance_matrix_is_symmetric() {
     // spread of the cap model, docs/sbt.md), ring 1e-15.
     let shape = open_coil(2.4e-6);
     let r = resistance(&shape, Ends::Spheroid, 12, 12);
+    println!("asymmetry: spheroid {:e}", asymmetry(&r));
     assert!(asymmetry(&r) < 1e-11, "{:e}", asymmetry(&r));
     let r = resistance(&shape, Ends::default_cap(A), 12, 10);
+    println!("asymmetry: caps {:e}", asymmetry(&r));
     assert!(asymmetry(&r) < 1e-4, "{:e}", asymmetry(&r));
     let ring = Shape::Ring { radius: 1e-6, discretisation: CurveDiscretisation::Tangent };
     let r = resistance(&ring, Ends::Spheroid, 8, 10);
+    println!("asymmetry: ring {:e}", asymmetry(&r));
     assert!(asymmetry(&r) < 1e-13, "{:e}", asymmetry(&r));
 }
 

@@ -153,6 +153,7 @@ fn prescribed_velocities_are_reproduced_and_the_flow_matches_them_on_the_surface
         let u = sol.flow(x).unwrap();
         worst = worst.max(norm(sub(u, v(sm, x))) / norm(v(sm, x)));
     }
+    println!("surface flow: worst relative deviation {worst:e}");
     assert!(worst < 0.1, "{worst}");
     // Far field: a Stokeslet of the total force on the fluid (-sum K).
     let total = sol.total_force();
