@@ -74,8 +74,8 @@ fn asymmetry(r: &[[f64; 6]; 6]) -> f64 {
 
 #[test]
 fn resistance_matrix_is_symmetric() {
-    // Reciprocity. Measured: spheroidal ends 1e-13..1e-12 (converged), caps ~1e-6 (the
-    // spread of the cap model, docs/sbt.md), ring 1e-15.
+    // Reciprocity. Measured: spheroidal ends 8.7e-15 (converged), caps 1.5e-6 (the spread of
+    // the cap model, docs/sbt.md), ring 1.7e-16.
     let shape = open_coil(2.4e-6);
     let r = resistance(&shape, Ends::Spheroid, 12, 12);
     println!("asymmetry: spheroid {:e}", asymmetry(&r));
