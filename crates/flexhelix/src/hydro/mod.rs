@@ -6,6 +6,7 @@
 //! ([`sbt`], Stokeslets and doublets on straight segments, Eqs. 17-20) sit behind it; a new model is
 //! a new module and a new variant, and every `match` on [`Model`] is exhaustive.
 
+pub mod keller_rubinow;
 pub mod rft;
 pub mod sbt;
 
