@@ -51,6 +51,9 @@ pub fn model(case: &Case) -> Model {
             None => Model::Rft,
         },
         ModelKind::Sbt => Model::Sbt { segments: h.segments, collocation: h.collocation },
+        ModelKind::KellerRubinow => {
+            Model::KellerRubinow { ends: h.ends, tolerance: h.tolerance, panels: h.panels, order: h.order }
+        }
     }
 }
 

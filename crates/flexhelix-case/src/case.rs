@@ -3,6 +3,7 @@
 use flexhelix::LineOfAction;
 use flexhelix::RftLambda;
 use flexhelix::hydro::ModelKind;
+use flexhelix::hydro::keller_rubinow::{DEFAULT_TOLERANCE, Ends};
 use flexhelix::hydro::sbt::Collocation;
 
 /// A validated case, all values SI.
@@ -93,6 +94,13 @@ pub struct Hydrodynamics {
     pub collocation: Collocation,
     /// User-given RFT coefficients (zeta_perp, zeta_par), N s/m^2; `None` = Eqs. (10)-(11).
     pub rft_coefficients: Option<(f64, f64)>,
+    /// Keller-Rubinow end treatment; `None` = caps of 5 a.
+    pub ends: Option<Ends>,
+    /// Keller-Rubinow panels and nodes per panel; `None` = automatic.
+    pub panels: Option<usize>,
+    pub order: Option<usize>,
+    /// Keller-Rubinow target accuracy of the automatic resolution.
+    pub tolerance: f64,
 }
 
 impl Default for Hydrodynamics {
@@ -103,6 +111,10 @@ impl Default for Hydrodynamics {
             segments: None,
             collocation: Collocation::Point,
             rft_coefficients: None,
+            ends: None,
+            panels: None,
+            order: None,
+            tolerance: DEFAULT_TOLERANCE,
         }
     }
 }

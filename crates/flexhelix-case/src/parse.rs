@@ -53,6 +53,7 @@ use crate::error::{CaseError, Location, at_suffix, location};
 use crate::polyline::parse_polyline;
 use crate::schema::{LOAD_KINDS, SHAPES, TABLES, case_key, keys_of_table, quoted_list, short};
 use flexhelix::hydro::ModelKind;
+use flexhelix::hydro::keller_rubinow::Ends;
 use flexhelix::hydro::sbt::Collocation;
 use flexhelix::units::{self, Dimension, UnitError, dimension_name};
 use flexhelix::{LineOfAction, RftLambda};
@@ -98,7 +99,19 @@ raw_table!(RawLoad {
     line_of_action,
     direction
 });
-raw_table!(RawHydrodynamics { model, rft_lambda, segments, collocation, zeta_perp, zeta_par });
+raw_table!(RawHydrodynamics {
+    model,
+    rft_lambda,
+    segments,
+    collocation,
+    zeta_perp,
+    zeta_par,
+    ends,
+    cap_length,
+    panels,
+    order,
+    tolerance
+});
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "the tables of a case file")]
@@ -225,6 +238,16 @@ impl Entry<'_> {
             value: self.written.to_string(),
             at: self.at,
             expected: expected.into(),
+        }
+    }
+
+    /// A positive integer (a count).
+    fn count(&self) -> Result<usize, CaseError> {
+        match self.value {
+            toml::Value::Integer(n) if *n >= 1 => {
+                usize::try_from(*n).map_err(|_| self.invalid("expected an integer >= 1 that fits in memory"))
+            }
+            _ => Err(self.invalid("expected an integer >= 1")),
         }
     }
 
@@ -706,13 +729,29 @@ fn parse_hydrodynamics(t: &Table<'_>) -> Result<Hydrodynamics, CaseError> {
         h.collocation = e.named(Collocation::NAMES, Collocation::from_name)?;
     }
     if let Some(e) = t.get("segments") {
-        h.segments = match e.value {
-            toml::Value::Integer(n) if *n >= 1 => Some(
-                usize::try_from(*n).map_err(|_| e.invalid("expected an integer >= 1 that fits in memory"))?,
-            ),
-            _ => return Err(e.invalid("expected an integer >= 1")),
+        h.segments = Some(e.count()?);
+    }
+    if let Some(e) = t.get("panels") {
+        h.panels = Some(e.count()?);
+    }
+    if let Some(e) = t.get("order") {
+        h.order = Some(e.count()?);
+    }
+    if let Some(e) = t.get("tolerance") {
+        h.tolerance = match e.number() {
+            Some(x) if (1e-12..=1e-2).contains(&x) => x,
+            _ => return Err(e.invalid("expected a number in [1e-12, 1e-2]")),
         };
     }
+    let cap = t.get("cap_length").map(|e| e.positive(D::LENGTH).map(|l| (l, e))).transpose()?;
+    h.ends = match (t.get("ends").map(|e| e.choice(&["cap", "spheroid"])).transpose()?, cap) {
+        (Some("spheroid"), Some((_, e))) => {
+            return Err(e.invalid("applies to ends = \"cap\" only, not ends = \"spheroid\""));
+        }
+        (Some("spheroid"), None) => Some(Ends::Spheroid),
+        (_, Some((length, _))) => Some(Ends::Cap { length }),
+        _ => None,
+    };
     match (t.get("zeta_perp"), t.get("zeta_par")) {
         (Some(p), Some(q)) => {
             h.rft_coefficients = Some((p.positive(D::VISCOSITY)?, q.positive(D::VISCOSITY)?))

@@ -2,6 +2,8 @@
 //! never renamed or dropped).
 
 use crate::case::Case;
+use flexhelix::hydro::Resolution;
+use flexhelix::hydro::keller_rubinow::Ends;
 use flexhelix::inverse::{Observation, StiffnessFit};
 use flexhelix::{Extension, Problem, Solution};
 use serde::Serialize;
@@ -24,6 +26,36 @@ pub struct SolveReport {
     /// Slender-body collocation, "point" or "averaged (8 points)" (null unless SBT was used).
     pub collocation: Option<String>,
     pub units: BTreeMap<&'static str, &'static str>,
+    /// Keller-Rubinow resolution and end treatment (null unless that model was used).
+    pub keller_rubinow: Option<KrReport>,
+}
+
+/// How the Keller-Rubinow model resolved the filament.
+#[derive(Debug, Clone, Serialize)]
+pub struct KrReport {
+    /// Interior Gauss-Legendre panels and nodes per panel.
+    pub panels: usize,
+    pub order: usize,
+    /// "cap" or "spheroid".
+    pub ends: &'static str,
+    /// Length of each end cap, m (null for spheroidal ends).
+    pub cap_length: Option<f64>,
+    /// Target accuracy of the automatic resolution.
+    pub tolerance: f64,
+}
+
+impl KrReport {
+    /// The report of a resolution, with the case's end treatment (caps of 5 a by default).
+    pub fn new(case: &Case, resolution: Resolution) -> Option<Self> {
+        let Resolution::Panels { panels, order } = resolution else { return None };
+        let h = &case.hydrodynamics;
+        let ends = h.ends.unwrap_or_else(|| Ends::default_cap(case.filament.filament_radius()));
+        let (ends, cap_length) = match ends {
+            Ends::Cap { length } => ("cap", Some(length)),
+            Ends::Spheroid => ("spheroid", None),
+        };
+        Some(KrReport { panels, order, ends, cap_length, tolerance: h.tolerance })
+    }
 }
 
 /// The helix as solved.
@@ -70,9 +102,10 @@ impl SolveReport {
             load: case.load.kind_name().into(),
             model: case.hydrodynamics.model.name().into(),
             rft_lambda: case.hydrodynamics.rft_lambda.name().into(),
-            segments: sol.segments,
-            collocation: sol.segments.map(|_| case.hydrodynamics.collocation.describe()),
+            segments: sol.resolution.segments(),
+            collocation: sol.resolution.segments().map(|_| case.hydrodynamics.collocation.describe()),
             units,
+            keller_rubinow: KrReport::new(case, sol.resolution),
         }
     }
 

@@ -95,7 +95,7 @@ pub fn resistance(case: &Case) -> Result<ResistanceReport, Error> {
         resistance_matrix: r.matrix,
         order: ["Ux", "Uy", "Uz", "Wx", "Wy", "Wz"],
         about,
-        segments: r.segments.unwrap_or(0),
+        segments: r.resolution.segments().unwrap_or(0),
         collocation: h.collocation.describe(),
         units: [["N s/m", "N s"], ["N s", "N m s"]],
     })

@@ -204,7 +204,7 @@ pub const CASE_KEYS: &[CaseKey] = &[
         V::Choice(ModelKind::NAMES),
         &[],
         Some("rft"),
-        "rft: resistive-force theory, Eq. (9); sbt: slender-body theory",
+        "rft: resistive-force theory, Eq. (9); sbt: the paper's slender-body theory (segments, Eqs. 17-20); keller-rubinow: converged Keller-Rubinow/Johnson slender-body theory (spectral panels)",
     ),
     key(
         "hydrodynamics.rft_lambda",
@@ -234,6 +234,41 @@ pub const CASE_KEYS: &[CaseKey] = &[
         &[],
         Some("2 pi eta / ln(lambda/a)"),
         "user-given RFT parallel drag coefficient per length (N s/m^2); with `zeta_perp`; f still uses Eq. (11)",
+    ),
+    key(
+        "hydrodynamics.ends",
+        V::Choice(&["cap", "spheroid"]),
+        &[],
+        Some("cap"),
+        "keller-rubinow: cap = radius a with ellipsoidal caps of `cap_length`; spheroid = the whole filament a prolate spheroid of largest radius a",
+    ),
+    key(
+        "hydrodynamics.cap_length",
+        V::Quantity(&[D::LENGTH]),
+        &[],
+        Some("5 filament_radius"),
+        "keller-rubinow, ends = \"cap\": length of each ellipsoidal end cap, >= 2 filament_radius",
+    ),
+    key(
+        "hydrodynamics.panels",
+        V::Integer,
+        &[],
+        Some("automatic"),
+        "keller-rubinow: number of interior Gauss-Legendre panels, >= 1 (overrides the automatic choice)",
+    ),
+    key(
+        "hydrodynamics.order",
+        V::Integer,
+        &[],
+        Some("automatic"),
+        "keller-rubinow: Gauss-Legendre nodes per panel (overrides the automatic choice)",
+    ),
+    key(
+        "hydrodynamics.tolerance",
+        V::Number,
+        &[],
+        Some("1e-8"),
+        "keller-rubinow: relative accuracy the automatic resolution aims at, in [1e-12, 1e-2]",
     ),
 ];
 

@@ -81,6 +81,7 @@ fn helix_rotation_to_si() {
             segments: None,
             collocation: Collocation::Point,
             rft_coefficients: None,
+            ..Hydrodynamics::default()
         }
     );
 }
@@ -127,6 +128,7 @@ collocation = "averaged"
             segments: Some(400),
             collocation: Collocation::Averaged { points: Collocation::AVERAGED_POINTS },
             rft_coefficients: None,
+            ..Hydrodynamics::default()
         }
     );
 }
@@ -689,6 +691,10 @@ fn valid_cases(dir: &Path) -> Vec<String> {
         ),
         replace(h, load_block, "kind = \"weight\"\nforce_per_length = \"1 pN/um\"\ndirection = [1, 0, 0]"),
         format!("{h}\n[hydrodynamics]\nzeta_perp = \"2 mPa s\"\nzeta_par = \"1.5e-3 N s/m^2\"\n"),
+        format!(
+            "{h}\n[hydrodynamics]\nmodel = \"keller-rubinow\"\nends = \"cap\"\ncap_length = \"0.1 um\"\n\
+             panels = 12\norder = 8\ntolerance = 1e-6\n"
+        ),
         replace(
             h,
             load_block,

@@ -36,11 +36,25 @@ pub fn summary(case: &Case, p: &Problem, r: &SolveReport) -> String {
     );
     let _ = writeln!(s, "load       {}", describe(&case.load));
     if case.load.is_hydrodynamic() {
-        match (r.segments, &r.collocation) {
-            (Some(n), Some(c)) => {
+        match (r.segments, &r.collocation, &r.keller_rubinow) {
+            (Some(n), Some(c), _) => {
                 let _ = writeln!(
                     s,
                     "model      sbt, {n} segments, {c} collocation (f uses RFT rft_lambda = {})",
+                    r.rft_lambda
+                );
+            }
+            (_, _, Some(k)) => {
+                let ends = match k.cap_length {
+                    Some(l) => format!("caps of {}", si(l, "m")),
+                    None => "spheroidal ends".into(),
+                };
+                let _ = writeln!(
+                    s,
+                    "model      keller-rubinow, {} panels x {} nodes, {ends}, tolerance {} (f uses RFT rft_lambda = {})",
+                    k.panels,
+                    k.order,
+                    sig(k.tolerance),
                     r.rft_lambda
                 );
             }
@@ -87,7 +101,7 @@ pub fn profile_csv(sol: &Solution, samples: usize) -> anyhow::Result<Vec<u8>> {
     }
     w.write_record(&header)?;
     let l = h.length();
-    let points: Vec<f64> = match sol.segments {
+    let points: Vec<f64> = match sol.resolution.segments() {
         Some(n) => {
             std::iter::once(0.0).chain((0..n).map(|k| l * (k as f64 + 0.5) / n as f64)).chain([l]).collect()
         }

@@ -24,6 +24,16 @@ pub enum Profile {
     Piecewise(Vec<Vec3>),
     /// An arbitrary smooth function of s (integrated by Gauss-Legendre quadrature).
     Function(Arc<dyn Fn(f64) -> Vec3 + Send + Sync>),
+    /// A function of s that is smooth between the arc lengths `breaks` (e.g. a panel
+    /// interpolant): the rod solver cuts its mesh there, so the quadrature never straddles one.
+    Panels { breaks: Arc<[f64]>, function: Arc<dyn Fn(f64) -> Vec3 + Send + Sync> },
+}
+
+impl Profile {
+    /// Given as a function of s (integrated by quadrature rather than propagated exactly).
+    pub fn is_function(&self) -> bool {
+        matches!(self, Profile::Function(_) | Profile::Panels { .. })
+    }
 }
 
 impl fmt::Debug for Profile {
@@ -32,6 +42,7 @@ impl fmt::Debug for Profile {
             Profile::Constant(v) => f.debug_tuple("Constant").field(v).finish(),
             Profile::Piecewise(v) => f.debug_tuple("Piecewise").field(&v.len()).finish(),
             Profile::Function(_) => f.write_str("Function(..)"),
+            Profile::Panels { breaks, .. } => write!(f, "Panels({} breaks)", breaks.len()),
         }
     }
 }
@@ -52,6 +63,27 @@ impl Distributed {
     }
     pub fn function(basis: Basis, f: impl Fn(f64) -> Vec3 + Send + Sync + 'static) -> Self {
         Distributed { basis, profile: Profile::Function(Arc::new(f)) }
+    }
+    /// A function of s smooth between the arc lengths `breaks` (see [`Profile::Panels`]).
+    pub fn panels(basis: Basis, breaks: Vec<f64>, f: impl Fn(f64) -> Vec3 + Send + Sync + 'static) -> Self {
+        Distributed { basis, profile: Profile::Panels { breaks: breaks.into(), function: Arc::new(f) } }
+    }
+
+    /// The same density times `k`.
+    pub fn scaled(&self, k: f64) -> Self {
+        let profile = match &self.profile {
+            Profile::Constant(v) => Profile::Constant(scale(k, *v)),
+            Profile::Piecewise(v) => Profile::Piecewise(v.iter().map(|x| scale(k, *x)).collect()),
+            Profile::Function(f) => {
+                let f = f.clone();
+                Profile::Function(Arc::new(move |s| scale(k, f(s))))
+            }
+            Profile::Panels { breaks, function } => {
+                let f = function.clone();
+                Profile::Panels { breaks: breaks.clone(), function: Arc::new(move |s| scale(k, f(s))) }
+            }
+        };
+        Distributed { basis: self.basis, profile }
     }
 
     /// Value at s in frame components of `helix` (piecewise: the segment containing s).
@@ -80,7 +112,7 @@ impl Distributed {
                 let k = ((s / length) * v.len() as f64).floor();
                 v[(k.max(0.0) as usize).min(v.len() - 1)]
             }
-            Profile::Function(f) => f(s),
+            Profile::Function(f) | Profile::Panels { function: f, .. } => f(s),
         }
     }
 

@@ -62,13 +62,7 @@ fn linearity() {
         EndLoad { force: [0.0, 1e-13, 1e-12], line_of_action: LineOfAction::Axis, moment: [1e-19, 0.0, 0.0] };
     let s1 = rod.solve(&h, &Loading::new().with_force_density(k1.clone())).unwrap();
     let s2 = rod.solve(&h, &Loading::new().with_force_density(k2.clone()).with_end_load(end)).unwrap();
-    let scaled = |d: &Distributed, c: f64| match &d.profile {
-        flexhelix::Profile::Constant(v) => Distributed::constant(d.basis, scale(c, *v)),
-        flexhelix::Profile::Piecewise(v) => {
-            Distributed::piecewise(d.basis, v.iter().map(|x| scale(c, *x)).collect())
-        }
-        flexhelix::Profile::Function(_) => unreachable!(),
-    };
+    let scaled = |d: &Distributed, c: f64| d.scaled(c);
     let end3 = EndLoad { force: scale(-0.5, end.force), moment: scale(-0.5, end.moment), ..end };
     let both = Loading::new()
         .with_force_density(scaled(&k1, 3.0))

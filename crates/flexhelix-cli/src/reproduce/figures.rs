@@ -162,15 +162,7 @@ impl SbtForces {
     }
     /// The same forces times `k` (linearity in the load).
     pub(crate) fn scaled(&self, k: f64) -> Self {
-        let profile = match &self.density.profile {
-            Profile::Constant(v) => Profile::Constant(scale(k, *v)),
-            Profile::Piecewise(v) => Profile::Piecewise(v.iter().map(|x| scale(k, *x)).collect()),
-            Profile::Function(f) => {
-                let f = f.clone();
-                Profile::Function(std::sync::Arc::new(move |s| scale(k, f(s))))
-            }
-        };
-        SbtForces { density: Distributed { basis: self.density.basis, profile }, ..self.clone() }
+        SbtForces { density: self.density.scaled(k), ..self.clone() }
     }
     /// dz(L) of `problem` under these force densities.
     pub fn dz(&self, problem: &Problem) -> anyhow::Result<f64> {

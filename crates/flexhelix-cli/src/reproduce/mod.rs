@@ -29,7 +29,7 @@ use flexhelix::geometry::{CurveDiscretisation, Shape};
 use flexhelix::hydro::sbt::{Collocation, SbtProblem, SbtSolver};
 use flexhelix::numerics::vec3::{Vec3, ZERO, scale};
 use flexhelix::{
-    Basis, Distributed, Helix, LineOfAction, LinearRod, LoadCase, Model, Problem, Profile, Rft, RftLambda,
+    Basis, Distributed, Helix, LineOfAction, LinearRod, LoadCase, Model, Problem, Rft, RftLambda,
 };
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -379,7 +379,7 @@ mod tests {
             let fd = model
                 .force_density(&p.helix, VISCOSITY, RftLambda::Turn, p.load.rigid_motion().unwrap())
                 .unwrap();
-            let (k, n) = (fd.density, fd.segments.unwrap());
+            let (k, n) = (fd.density, fd.resolution.segments().unwrap());
             let ours = sbt.get(flow, coil).unwrap();
             assert_eq!(n, ours.segments);
             for j in 0..n {

@@ -2,9 +2,12 @@
 //!
 //! [`Model`] is the seam: every model gives the force density for a rigid motion of the rest
 //! shape (the loads of the linear theory, Sec. III) and the 6 x 6 resistance matrix of any
-//! centreline. Resistive-force theory ([`rft`], local, Eq. 9) and the paper's slender-body theory
-//! ([`sbt`], Stokeslets and doublets on straight segments, Eqs. 17-20) sit behind it; a new model is
-//! a new module and a new variant, and every `match` on [`Model`] is exhaustive.
+//! centreline. Resistive-force theory ([`rft`], local, Eq. 9), the paper's slender-body theory
+//! ([`sbt`], Stokeslets and doublets on straight segments, Eqs. 17-20) and the converged
+//! Keller-Rubinow/Johnson slender-body theory ([`keller_rubinow`], spectral panels) sit behind it;
+//! a new model is a new module and a new variant, and every `match` on [`Model`] is exhaustive (the
+//! enums are deliberately not `#[non_exhaustive]`: a new variant is a compile error wherever it
+//! must be handled).
 
 pub mod keller_rubinow;
 pub mod rft;
@@ -13,6 +16,7 @@ pub mod sbt;
 use crate::geometry::{CurveDiscretisation, Helix, Shape};
 use crate::loads::{Basis, Distributed};
 use crate::numerics::vec3::{Vec3, ZERO};
+use keller_rubinow::{Ends, KrError, KrProblem, KrSolver};
 use rft::{Rft, RftError, RftLambda};
 use sbt::{Collocation, SbtError, SbtProblem, SbtSolver};
 
@@ -23,18 +27,21 @@ pub enum ModelKind {
     Rft,
     /// The paper's slender-body theory, Eqs. (17)-(20).
     Sbt,
+    /// Keller-Rubinow/Johnson slender-body theory on spectral panels.
+    KellerRubinow,
 }
 
 impl ModelKind {
     /// Every model, in the order of [`ModelKind::NAMES`].
-    pub const ALL: [ModelKind; 2] = [ModelKind::Rft, ModelKind::Sbt];
+    pub const ALL: [ModelKind; 3] = [ModelKind::Rft, ModelKind::Sbt, ModelKind::KellerRubinow];
     /// The names, as written in case files.
-    pub const NAMES: &'static [&'static str] = &["rft", "sbt"];
+    pub const NAMES: &'static [&'static str] = &["rft", "sbt", "keller-rubinow"];
 
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::Rft => "rft",
             ModelKind::Sbt => "sbt",
+            ModelKind::KellerRubinow => "keller-rubinow",
         }
     }
     /// The model of a name in [`ModelKind::NAMES`].
@@ -54,6 +61,9 @@ pub enum Model {
     /// of N equal tangent segments, loads the rod (Sec. III B). `segments: None` chooses N
     /// inside the stable range.
     Sbt { segments: Option<usize>, collocation: Collocation },
+    /// Keller-Rubinow/Johnson slender-body theory (module [`keller_rubinow`]): `ends` None means
+    /// caps of 5 a; the resolution is automatic for `tolerance` unless `panels`/`order` give it.
+    KellerRubinow { ends: Option<Ends>, tolerance: f64, panels: Option<usize>, order: Option<usize> },
 }
 
 /// A hydrodynamic load of the linear theory: the rest shape moving rigidly through the fluid.
@@ -76,13 +86,36 @@ impl RigidMotion {
     }
 }
 
-/// A force density and what the model used to compute it.
+/// A force density (and, for models with a rotlet, a torque density) and the resolution used.
 #[derive(Debug, Clone)]
 pub struct ForceDensity {
     /// Force per length the fluid exerts on the filament, N/m.
     pub density: Distributed,
-    /// Slender-body segments (None for local models).
-    pub segments: Option<usize>,
+    /// Torque per length the fluid exerts on the filament (the rotlet of spin about the
+    /// tangent), N; None for models without one.
+    pub torque_density: Option<Distributed>,
+    pub resolution: Resolution,
+}
+
+/// How finely a model resolved the filament.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Resolution {
+    /// A local model: nothing to resolve.
+    Local,
+    /// Straight segments of the paper's slender-body theory.
+    Segments(usize),
+    /// Gauss-Legendre panels of the Keller-Rubinow model: count and nodes per panel.
+    Panels { panels: usize, order: usize },
+}
+
+impl Resolution {
+    /// Slender-body segments, if any.
+    pub fn segments(&self) -> Option<usize> {
+        match *self {
+            Resolution::Segments(n) => Some(n),
+            Resolution::Local | Resolution::Panels { .. } => None,
+        }
+    }
 }
 
 /// The 6 x 6 resistance matrix R, (F, T) = -R (U, Omega), of a filament moving rigidly through
@@ -91,8 +124,7 @@ pub struct ForceDensity {
 pub struct Resistance {
     pub matrix: [[f64; 6]; 6],
     pub about: Vec3,
-    /// Slender-body segments (None for local models).
-    pub segments: Option<usize>,
+    pub resolution: Resolution,
 }
 
 /// Errors of a hydrodynamic model.
@@ -103,6 +135,8 @@ pub enum HydroError {
     Rft(#[from] RftError),
     #[error("slender-body theory: {0}")]
     Sbt(#[from] SbtError),
+    #[error("Keller-Rubinow slender-body theory: {0}")]
+    KellerRubinow(#[from] KrError),
 }
 
 impl Model {
@@ -111,6 +145,7 @@ impl Model {
         match self {
             Model::Rft | Model::RftCoefficients { .. } => ModelKind::Rft,
             Model::Sbt { .. } => ModelKind::Sbt,
+            Model::KellerRubinow { .. } => ModelKind::KellerRubinow,
         }
     }
 
@@ -123,7 +158,7 @@ impl Model {
     pub fn rft(&self, viscosity: Option<f64>, helix: &Helix, lambda: RftLambda) -> Result<Rft, RftError> {
         match *self {
             Model::RftCoefficients { zeta_perp, zeta_par } => Rft::new(zeta_perp, zeta_par),
-            Model::Rft | Model::Sbt { .. } => {
+            Model::Rft | Model::Sbt { .. } | Model::KellerRubinow { .. } => {
                 Rft::slender(viscosity.ok_or(RftError::MissingViscosity)?, helix, lambda)
             }
         }
@@ -149,7 +184,7 @@ impl Model {
                     RigidMotion::AxialFlow { speed } => rft.uniform_flow(helix, [0.0, 0.0, speed]),
                     RigidMotion::Rotation { angular_velocity } => rft.rotation(helix, angular_velocity),
                 };
-                Ok(ForceDensity { density, segments: None })
+                Ok(ForceDensity { density, torque_density: None, resolution: Resolution::Local })
             }
             Model::Sbt { segments, collocation } => {
                 let shape = Shape::Helix { helix: *helix, discretisation: CurveDiscretisation::Tangent };
@@ -159,11 +194,51 @@ impl Model {
                 let sol = solver.solve_rigid(u, omega)?;
                 Ok(ForceDensity {
                     density: Distributed::piecewise(Basis::Lab, sol.force_density().to_vec()),
-                    segments: Some(problem.segments()),
+                    torque_density: None,
+                    resolution: Resolution::Segments(problem.segments()),
+                })
+            }
+            Model::KellerRubinow { .. } => {
+                let shape = Shape::Helix { helix: *helix, discretisation: CurveDiscretisation::Tangent };
+                let problem = self.kr_problem(shape, helix.filament_radius(), viscosity)?;
+                let (u, omega) = motion.velocities();
+                let sol = KrSolver::new(&problem)?.solve_rigid(u, omega, ZERO)?;
+                let breaks = sol.breakpoints();
+                let (k, n) = (sol.clone(), sol);
+                Ok(ForceDensity {
+                    density: Distributed::panels(Basis::Lab, breaks.clone(), move |s| k.force_density_at(s)),
+                    torque_density: Some(Distributed::panels(Basis::Lab, breaks, move |s| {
+                        n.torque_density_at(s)
+                    })),
+                    resolution: resolution_of(&problem),
                 })
             }
         }
     }
+
+    /// The Keller-Rubinow problem of a shape for this model (`self` must be
+    /// [`Model::KellerRubinow`]).
+    fn kr_problem(&self, shape: Shape, filament_radius: f64, viscosity: f64) -> Result<KrProblem, KrError> {
+        let mut b = KrProblem::builder(shape, filament_radius, viscosity);
+        if let Model::KellerRubinow { ends, tolerance, panels, order } = *self {
+            b = b.tolerance(tolerance);
+            if let Some(e) = ends {
+                b = b.ends(e);
+            }
+            if let Some(p) = panels {
+                b = b.panels(p);
+            }
+            if let Some(q) = order {
+                b = b.order(q);
+            }
+        }
+        b.build()
+    }
+}
+
+fn resolution_of(problem: &KrProblem) -> Resolution {
+    let r = problem.resolution();
+    Resolution::Panels { panels: r.panels, order: r.order }
 }
 
 impl Model {
@@ -185,7 +260,7 @@ impl Model {
         let local = |rft: Rft| Resistance {
             matrix: rft::resistance_matrix(&rft, shape, about),
             about,
-            segments: None,
+            resolution: Resolution::Local,
         };
         match *self {
             Model::RftCoefficients { zeta_perp, zeta_par } => Ok(local(Rft::new(zeta_perp, zeta_par)?)),
@@ -197,7 +272,12 @@ impl Model {
                 let problem = sbt_problem(shape.clone(), filament_radius, viscosity, segments, collocation)?;
                 let solver = SbtSolver::new(&problem)?;
                 let matrix = solver.resistance_matrix(about)?;
-                Ok(Resistance { matrix, about, segments: Some(problem.segments()) })
+                Ok(Resistance { matrix, about, resolution: Resolution::Segments(problem.segments()) })
+            }
+            Model::KellerRubinow { .. } => {
+                let problem = self.kr_problem(shape.clone(), filament_radius, viscosity)?;
+                let matrix = KrSolver::new(&problem)?.resistance_matrix(about)?;
+                Ok(Resistance { matrix, about, resolution: resolution_of(&problem) })
             }
         }
     }

@@ -11,9 +11,10 @@ pub use warnings::Warning;
 
 use crate::field::field_torque;
 use crate::geometry::Helix;
+use crate::hydro::keller_rubinow::KrError;
 use crate::hydro::rft::{Rft, RftError, RftLambda};
 use crate::hydro::sbt::SbtError;
-use crate::hydro::{HydroError, Model};
+use crate::hydro::{HydroError, Model, Resolution};
 use crate::loads::{Distributed, EndLoad, Loading, uniform_force};
 use crate::numerics::vec3::{Vec3, ZERO, add, cross, norm, scale, sub};
 use crate::rod::{Deformation, LinearRod, RodError};
@@ -58,6 +59,8 @@ pub enum ProblemError {
     Rod(#[from] RodError),
     #[error("slender-body theory: {0}")]
     Sbt(#[from] SbtError),
+    #[error("Keller-Rubinow slender-body theory: {0}")]
+    KellerRubinow(#[from] KrError),
     #[error(
         "the helix is {length_over_radius:.3e} radii long (L = {length:e} m, R = {radius:e} m); at most \
          {MAX_LENGTH_OVER_RADIUS:e} are supported, since the rod solve takes time and memory \
@@ -83,6 +86,7 @@ impl From<HydroError> for ProblemError {
         match e {
             HydroError::Rft(e) => ProblemError::Rft(e),
             HydroError::Sbt(e) => ProblemError::Sbt(e),
+            HydroError::KellerRubinow(e) => ProblemError::KellerRubinow(e),
         }
     }
 }
@@ -199,7 +203,7 @@ impl Problem {
     fn rft(&self) -> Result<Rft, ProblemError> {
         let viscosity = match self.model {
             Model::RftCoefficients { .. } => self.viscosity,
-            Model::Rft | Model::Sbt { .. } => Some(self.viscosity()?),
+            Model::Rft | Model::Sbt { .. } | Model::KellerRubinow { .. } => Some(self.viscosity()?),
         };
         Ok(self.model.rft(viscosity, &self.helix, self.rft_lambda)?)
     }
@@ -211,9 +215,14 @@ impl Problem {
     /// Inputs the rod cannot take together ([`ProblemError::StiffnessRatio`],
     /// [`ProblemError::TooLong`]), the loads' errors, and results that overflow.
     pub fn solve_with(&self, hydro: Option<Distributed>) -> Result<Solution, ProblemError> {
+        self.solve_loaded(hydro.map(|k| Loading::new().with_force_density(k)))
+    }
+
+    /// [`Problem::solve_with`] for a whole hydrodynamic loading (force and torque densities).
+    fn solve_loaded(&self, hydro: Option<Loading>) -> Result<Solution, ProblemError> {
         self.check_inputs()?;
         let loading = match (hydro, self.load.is_hydrodynamic()) {
-            (Some(k), true) => Loading::new().with_force_density(k),
+            (Some(k), true) => k,
             _ => self.loading()?,
         };
         // Points (plus one) at which the deflection is checked for the LargeDeflection warning;
@@ -281,7 +290,7 @@ impl Problem {
             hydrodynamic_force,
             hydrodynamic_torque,
             zeta_par,
-            segments: None,
+            resolution: Resolution::Local,
             warnings,
             rod: Box::new(rod),
             loading,
@@ -294,16 +303,19 @@ impl Problem {
     /// As [`Problem::solve_with`], and the hydrodynamic model's errors.
     pub fn solve(&self) -> Result<Solution, ProblemError> {
         match (self.model, self.load.rigid_motion()) {
-            (Model::Sbt { .. }, Some(motion)) => {
+            (Model::Sbt { .. } | Model::KellerRubinow { .. }, Some(motion)) => {
                 self.check_inputs()?;
                 let fd = self.model.force_density(&self.helix, self.viscosity()?, self.rft_lambda, motion)?;
-                let mut sol = self.solve_with(Some(fd.density))?;
-                sol.segments = fd.segments;
+                let mut loading = Loading::new().with_force_density(fd.density);
+                if let Some(n) = fd.torque_density {
+                    loading = loading.with_torque_density(n);
+                }
+                let mut sol = self.solve_loaded(Some(loading))?;
+                sol.resolution = fd.resolution;
                 Ok(sol)
             }
-            (Model::Rft | Model::RftCoefficients { .. }, _) | (Model::Sbt { .. }, None) => {
-                self.solve_with(None)
-            }
+            (Model::Rft | Model::RftCoefficients { .. }, _)
+            | (Model::Sbt { .. } | Model::KellerRubinow { .. }, None) => self.solve_with(None),
         }
     }
 }

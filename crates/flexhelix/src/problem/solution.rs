@@ -1,6 +1,7 @@
 //! The result of a problem.
 
 use super::Warning;
+use crate::hydro::Resolution;
 use crate::loads::Loading;
 use crate::numerics::vec3::Vec3;
 use crate::rod::Deformation;
@@ -28,8 +29,9 @@ pub struct Solution {
     pub hydrodynamic_torque: Vec3,
     /// RFT parallel coefficient used for the f normalisation (None without a viscosity).
     pub zeta_par: Option<f64>,
-    /// Slender-body segments used (None for RFT or non-hydrodynamic loads).
-    pub segments: Option<usize>,
+    /// How the hydrodynamic model resolved the filament (`Local` for RFT and for loads that are
+    /// not hydrodynamic).
+    pub resolution: Resolution,
     pub warnings: Vec<Warning>,
     /// The solved rod (the linear theory's [`crate::rod::RodSolution`]), read through the
     /// theory-independent [`Deformation`].

@@ -6,6 +6,9 @@ use crate::geometry::Helix;
 use crate::loads::{Basis, Distributed, Loading, Profile};
 use crate::numerics::vec3::{Vec3, ZERO, add};
 
+/// Denominator of the fractions of L at which panel breaks cut the mesh.
+const BREAK_DENOMINATOR: u64 = 1 << 40;
+
 /// One interval of constant (lab- and frame-) load components.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Piece {
@@ -43,6 +46,8 @@ pub(super) fn mesh(helix: &Helix, loading: &Loading, grid: usize) -> Mesh {
     let mut grids = vec![grid as u64];
     let mut smooth = false;
     let mut piecewise = false;
+    // Panel breaks as fractions of L with denominator BREAK_DENOMINATOR (rounded: 1e-12 L).
+    let mut breaks: Vec<u64> = Vec::new();
     for d in all() {
         match &d.profile {
             Profile::Piecewise(v) => {
@@ -50,6 +55,15 @@ pub(super) fn mesh(helix: &Helix, loading: &Loading, grid: usize) -> Mesh {
                 piecewise = true;
             }
             Profile::Function(_) => smooth = true,
+            Profile::Panels { breaks: b, .. } => {
+                smooth = true;
+                breaks.extend(
+                    b.iter()
+                        .filter(|s| **s > 0.0 && **s < l)
+                        .map(|s| (s / l * BREAK_DENOMINATOR as f64).round() as u64)
+                        .filter(|k| *k > 0 && *k < BREAK_DENOMINATOR),
+                );
+            }
             Profile::Constant(_) => {}
         }
     }
@@ -62,10 +76,11 @@ pub(super) fn mesh(helix: &Helix, loading: &Loading, grid: usize) -> Mesh {
     // Cuts k/g as exact fractions, sorted and deduplicated exactly (one grid: k/g in order).
     let mut cuts: Vec<(u64, u64)> = Vec::new();
     let cross = |a: (u64, u64), b: (u64, u64)| (a.0 as u128 * b.1 as u128, b.0 as u128 * a.1 as u128);
-    if grids.len() > 1 {
+    if grids.len() > 1 || !breaks.is_empty() {
         for &g in &grids {
             cuts.extend((0..=g).map(|k| (k, g)));
         }
+        cuts.extend(breaks.iter().map(|&k| (k, BREAK_DENOMINATOR)));
         cuts.sort_unstable_by(|&a, &b| {
             let (x, y) = cross(a, b);
             x.cmp(&y)
@@ -79,7 +94,7 @@ pub(super) fn mesh(helix: &Helix, loading: &Loading, grid: usize) -> Mesh {
     let piece_loads = |mid: f64| {
         let sum = |list: &[Distributed], basis: Basis| {
             list.iter()
-                .filter(|d| d.basis == basis && !matches!(d.profile, Profile::Function(_)))
+                .filter(|d| d.basis == basis && !d.profile.is_function())
                 .fold(ZERO, |acc, d| add(acc, d.raw(l, mid)))
         };
         [

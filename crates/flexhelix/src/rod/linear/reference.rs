@@ -89,6 +89,10 @@ fn pieces(helix: &Helix, loading: &Loading) -> Vec<Piece> {
         match &d.profile {
             Profile::Piecewise(v) => cuts.extend((1..v.len()).map(|k| l * k as f64 / v.len() as f64)),
             Profile::Function(_) => smooth = true,
+            Profile::Panels { breaks, .. } => {
+                smooth = true;
+                cuts.extend(breaks.iter().copied().filter(|s| *s > 0.0 && *s < l));
+            }
             Profile::Constant(_) => {}
         }
     }
@@ -111,7 +115,7 @@ fn pieces(helix: &Helix, loading: &Loading) -> Vec<Piece> {
             let mid = 0.5 * (w[0] + w[1]);
             let sum = |list: &[Distributed], basis: Basis| {
                 list.iter()
-                    .filter(|d| d.basis == basis && !matches!(d.profile, Profile::Function(_)))
+                    .filter(|d| d.basis == basis && !d.profile.is_function())
                     .fold(ZERO, |acc, d| add(acc, d.raw(l, mid)))
             };
             Piece {
@@ -233,7 +237,7 @@ impl Propagator {
             .iter()
             .map(|d| (d, true))
             .chain(loading.torque_densities.iter().map(|d| (d, false)))
-            .filter(|(d, _)| matches!(d.profile, Profile::Function(_)))
+            .filter(|(d, _)| d.profile.is_function())
             .collect();
         if !smooth.is_empty() && h != 0.0 {
             for &(xi, w) in &self.nodes {

@@ -4,7 +4,7 @@
 use super::blocks::{BlockTri, ID3, M3, ZERO3};
 use super::{GAUSS_POINTS, LinearRod, Loads, NC, NX, State};
 use crate::geometry::Helix;
-use crate::loads::{Basis, Distributed, LoadError, Loading, Profile};
+use crate::loads::{Basis, Distributed, LoadError, Loading};
 use crate::numerics::quadrature::gauss_legendre;
 use crate::numerics::vec3::Vec3;
 
@@ -205,7 +205,7 @@ impl System {
             }
         }
         let uses = |list: &[Distributed], basis: Basis| {
-            list.iter().any(|d| d.basis == basis && !matches!(d.profile, Profile::Function(_)))
+            list.iter().any(|d| d.basis == basis && !d.profile.is_function())
         };
         let active = [
             uses(&loading.force_densities, Basis::Lab),
@@ -218,7 +218,7 @@ impl System {
             .iter()
             .map(|d| (d.clone(), true))
             .chain(loading.torque_densities.iter().map(|d| (d.clone(), false)))
-            .filter(|(d, _)| matches!(d.profile, Profile::Function(_)))
+            .filter(|(d, _)| d.profile.is_function())
             .collect();
         let (fu, mu) = (a / (r * r), a / r);
         System {
