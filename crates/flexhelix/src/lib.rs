@@ -25,3 +25,4 @@ pub use loads::{Basis, Distributed, EndLoad, LineOfAction, LoadError, Loading, P
 pub use problem::{Extension, LoadCase, Model, Problem, ProblemError, Solution, Warning};
 pub use rft::{Rft, RftLambda};
 pub use rod::{LinearRod, RodError, RodSolution, RodState};
+pub use rod::nonlinear::{LoadSet, NonlinearError, NonlinearRod, NonlinearSolution, RestShape};

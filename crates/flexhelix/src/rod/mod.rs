@@ -36,6 +36,7 @@
 //! [`reference`](mod@reference) keeps the original formulation (25 frame components, dense Pade) as an oracle.
 
 mod blocks;
+pub mod nonlinear;
 pub mod reference;
 
 use crate::geometry::{Frame, Helix};

@@ -260,7 +260,7 @@ impl Centreline {
         Centreline { segments, closed }
     }
 
-    fn from_curve(
+    pub(crate) fn from_curve(
         length: f64,
         n: usize,
         kind: CurveDiscretisation,

@@ -1,0 +1,353 @@
+//! Hydrodynamic loads that depend on the whole deformed centreline (nonlocal), and the paper's
+//! slender-body theory (Eqs. 17-20) re-solved on the deformed shape.
+//!
+//! A [`NonlocalHydro`] gives K at every collocation node from the deformed centreline and the
+//! velocity of each of its points; Newton then uses a local resistive-force stand-in
+//! ([`NonlocalHydro::surrogate`]) for the Jacobian of K, so it converges linearly with a rate
+//! set by how well the stand-in follows the shape sensitivity of the nonlocal drag (measured
+//! in docs/nonlinear.md), while the residual, and so the answer, is the nonlocal one.
+
+use super::NonlinearError;
+use super::collocation::{Mesh, State};
+use super::gauss::basis;
+use super::loads::Motion;
+use super::rest::RestShape;
+use super::rotation;
+use super::system::Model;
+use crate::geometry::Frame;
+use crate::rft::Rft;
+use crate::sbt::{Centreline, Collocation, CurveDiscretisation, SbtProblem, SbtSolver, assemble_matrix};
+use crate::vec3::{Vec3, norm};
+use std::fmt;
+use std::sync::Arc;
+
+/// The deformed centreline as seen by a nonlocal load (SI).
+#[derive(Debug, Clone, Copy)]
+pub struct ShapeView<'a> {
+    pub(crate) model: &'a Model,
+    pub(crate) mesh: &'a Mesh,
+    pub(crate) state: &'a State,
+}
+
+impl ShapeView<'_> {
+    pub fn rest(&self) -> &RestShape {
+        &self.model.rest
+    }
+    /// Contour length L.
+    pub fn length(&self) -> f64 {
+        self.model.rest.length()
+    }
+    pub fn filament_radius(&self) -> f64 {
+        self.model.rest.filament_radius()
+    }
+    /// Arc lengths of the collocation nodes, where K is wanted.
+    pub fn node_arc_lengths(&self) -> Vec<f64> {
+        self.mesh.nodes().into_iter().map(|s| s * self.model.units.len).collect()
+    }
+    /// Deformed r(s) (interpolated between nodes).
+    pub fn position(&self, s: f64) -> Vec3 {
+        let l = self.model.units.len;
+        let y = self.state.interpolate(self.mesh, s / l);
+        [y[0] * l, y[1] * l, y[2] * l]
+    }
+    /// Deformed material frame (d1, d2, d3) at s (interpolated, orthonormalised).
+    pub fn frame(&self, s: f64) -> Frame {
+        let y = self.state.interpolate(self.mesh, s / self.model.units.len);
+        let [n, b, t] = rotation::frame(rotation::normalized([y[3], y[4], y[5], y[6]]));
+        Frame { n, b, t }
+    }
+}
+
+/// A hydrodynamic model that gives K from the whole deformed centreline.
+pub trait NonlocalHydro: Send + Sync + fmt::Debug {
+    /// Force per length (lab, N/m, exerted by the fluid) at each of `shape.node_arc_lengths()`
+    /// when the point s of the centreline at r moves at `velocity(s, r)` relative to the fluid
+    /// at infinity.
+    fn force_density(
+        &self,
+        shape: &ShapeView<'_>,
+        velocity: &dyn Fn(f64, Vec3) -> Vec3,
+    ) -> Result<Vec<Vec3>, NonlinearError>;
+    /// Local resistance coefficients standing in for this model in the Newton Jacobian.
+    fn surrogate(&self) -> Rft;
+}
+
+/// A nonlocal drag and the motion that drives it (linear in the load parameter).
+#[derive(Debug, Clone)]
+pub struct NonlocalLoad {
+    pub hydro: Arc<dyn NonlocalHydro>,
+    pub motion: Motion,
+}
+
+/// K per unit load parameter at every stage node, internal units.
+pub(crate) fn evaluate(nl: &NonlocalLoad, model: &Model, mesh: &Mesh, state: &State) -> Result<Vec<Vec3>, NonlinearError> {
+    let view = ShapeView { model, mesh, state };
+    let motion = nl.motion;
+    let k = nl.hydro.force_density(&view, &|_, r| motion.velocity(r))?;
+    if k.len() != mesh.panels * mesh.stages() {
+        return Err(NonlinearError::BadInput {
+            name: "nonlocal force densities",
+            value: k.len() as f64,
+            reason: "one value per collocation node needed",
+        });
+    }
+    let u = model.units.kdens;
+    Ok(k.iter().map(|v| v.map(|c| c / u)).collect())
+}
+
+/// Largest N for which the deformed collocation system is factored densely; above it the
+/// undeformed (structured) solver preconditions GMRES on the deformed matrix.
+const DENSE_MAX: usize = 400;
+
+/// The paper's slender-body theory on the deformed centreline: N tangent segments of equal
+/// arc length through the deformed r(s) and t(s) (as `CurveDiscretisation::Tangent` on the
+/// helix), no-slip at the collocation points of the deformed material normal d1, Q K = v solved
+/// at every Newton iterate. The segment values K_beta are carried to the collocation nodes by
+/// cubic interpolation in s (piecewise-constant K would make the collocation first order).
+#[derive(Debug)]
+pub struct SbtDrag {
+    viscosity: f64,
+    filament_radius: f64,
+    segments: usize,
+    collocation: Collocation,
+    surrogate: Rft,
+    /// Solver for the undeformed shape (preconditioner for N > DENSE_MAX).
+    rest_solver: Option<SbtSolver>,
+}
+
+impl SbtDrag {
+    /// SBT with `segments` segments (None: as the rigid-helix solve chooses, `auto_segments`)
+    /// for filaments of rest shape `rest`; `surrogate` stands in for the Jacobian (e.g.
+    /// `Rft::slender`, or [`SbtDrag::fitted_surrogate`]).
+    pub fn new(
+        rest: &RestShape,
+        viscosity: f64,
+        segments: Option<usize>,
+        collocation: Collocation,
+        surrogate: Rft,
+    ) -> Result<Self, NonlinearError> {
+        let a = rest.filament_radius();
+        let shape = match rest.curve() {
+            super::rest::RestCurve::Helix(h) => {
+                crate::sbt::Shape::Helix { helix: *h, discretisation: CurveDiscretisation::Tangent }
+            }
+            super::rest::RestCurve::Straight { length, .. } => crate::sbt::Shape::Straight { length: *length },
+        };
+        let mut builder = SbtProblem::builder(shape, a, viscosity).collocation(collocation);
+        if let Some(n) = segments {
+            builder = builder.segments(n);
+        }
+        let rigid = builder.build()?;
+        let n = rigid.segments();
+        let rest_solver = if n > DENSE_MAX {
+            let c = rest_centreline(rest, n);
+            let p = SbtProblem::builder_from_centreline(c, a, viscosity).collocation(collocation).build()?;
+            Some(SbtSolver::new(&p)?)
+        } else {
+            None
+        };
+        Ok(SbtDrag { viscosity, filament_radius: a, segments: n, collocation, surrogate, rest_solver })
+    }
+
+    pub fn segments(&self) -> usize {
+        self.segments
+    }
+
+    /// Resistance coefficients fitted (least squares over the segments) to the SBT force of
+    /// the undeformed shape in `motion`: a better Jacobian stand-in than the slender-body RFT
+    /// values for close coils.
+    pub fn fitted_surrogate(rest: &RestShape, viscosity: f64, segments: usize, motion: Motion) -> Result<Rft, NonlinearError> {
+        let a = rest.filament_radius();
+        let c = rest_centreline(rest, segments);
+        let p = SbtProblem::builder_from_centreline(c, a, viscosity).build()?;
+        let solver = SbtSolver::new(&p)?;
+        let segs = p.centreline().segments();
+        let v: Vec<Vec3> = segs.iter().map(|s| motion.velocity(s.mid)).collect();
+        let k = solver.solve_velocities(&v)?;
+        // K = -zp v_perp - zl v_par: normal equations in (zp, zl).
+        let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (s, (vi, ki)) in segs.iter().zip(v.iter().zip(k.force_density())) {
+            let t = s.tangent;
+            let vt = crate::vec3::dot(t, *vi);
+            let par = crate::vec3::scale(vt, t);
+            let perp = crate::vec3::sub(*vi, par);
+            let (p, q) = (crate::vec3::scale(-1.0, perp), crate::vec3::scale(-1.0, par));
+            a11 += crate::vec3::dot(p, p);
+            a12 += crate::vec3::dot(p, q);
+            a22 += crate::vec3::dot(q, q);
+            b1 += crate::vec3::dot(p, *ki);
+            b2 += crate::vec3::dot(q, *ki);
+        }
+        let det = a11 * a22 - a12 * a12;
+        let (zp, zl) = if det.abs() > 1e-12 * a11 * a22 {
+            ((b1 * a22 - b2 * a12) / det, (a11 * b2 - a12 * b1) / det)
+        } else {
+            // Only one direction of motion seen: one coefficient, ratio 2 as in Eqs. (10)-(11).
+            let zp = (b1 + 0.5 * b2) / (a11 + a12 + 0.25 * a22).max(f64::MIN_POSITIVE);
+            (zp, 0.5 * zp)
+        };
+        Ok(Rft::new(zp.max(1e-3 * zl.abs()).abs(), zl.abs().max(1e-3 * zp.abs()))
+            .map_err(|_| NonlinearError::BadInput { name: "fitted zeta_perp", value: zp, reason: "not positive" })?)
+    }
+
+    /// Solves Q K = v on `c`.
+    fn solve(&self, c: Centreline, v: &[Vec3]) -> Result<Vec<Vec3>, NonlinearError> {
+        let p = SbtProblem::builder_from_centreline(c, self.filament_radius, self.viscosity)
+            .collocation(self.collocation)
+            .build()?;
+        if let Some(pre) = &self.rest_solver
+            && let Some(k) = gmres(&p, pre, v)?
+        {
+            return Ok(k);
+        }
+        Ok(SbtSolver::dense(&p)?.solve_velocities(v)?.force_density().to_vec())
+    }
+}
+
+/// Tangent segments through the rest shape (placed).
+fn rest_centreline(rest: &RestShape, n: usize) -> Centreline {
+    let r = *rest;
+    Centreline::from_curve(rest.length(), n, CurveDiscretisation::Tangent, false, move |s| r.position(s), move |s| r.frame(s))
+}
+
+impl NonlocalHydro for SbtDrag {
+    fn force_density(
+        &self,
+        shape: &ShapeView<'_>,
+        velocity: &dyn Fn(f64, Vec3) -> Vec3,
+    ) -> Result<Vec<Vec3>, NonlinearError> {
+        let c = Centreline::from_curve(
+            shape.length(),
+            self.segments,
+            CurveDiscretisation::Tangent,
+            false,
+            |s| shape.position(s),
+            |s| shape.frame(s),
+        );
+        let mids: Vec<f64> = c.segments().iter().map(|s| s.s_mid).collect();
+        let v: Vec<Vec3> = c.segments().iter().map(|s| velocity(s.s_mid, s.mid)).collect();
+        let k = self.solve(c, &v)?;
+        Ok(shape.node_arc_lengths().into_iter().map(|s| interpolate_cubic(&mids, &k, s)).collect())
+    }
+    fn surrogate(&self) -> Rft {
+        self.surrogate
+    }
+}
+
+/// Cubic Lagrange interpolation of values at increasing points `x` (4 nearest points).
+pub(crate) fn interpolate_cubic(x: &[f64], v: &[Vec3], s: f64) -> Vec3 {
+    let n = x.len();
+    if n < 4 {
+        let i = x.partition_point(|&p| p <= s).saturating_sub(1).min(n - 1);
+        return v[i];
+    }
+    let i = x.partition_point(|&p| p <= s);
+    let start = i.saturating_sub(2).min(n - 4);
+    let pts = &x[start..start + 4];
+    let w = basis(pts, s);
+    let mut out = [0.0; 3];
+    for (j, wj) in w.iter().enumerate() {
+        for c in 0..3 {
+            out[c] += wj * v[start + j][c];
+        }
+    }
+    out
+}
+
+/// Right-preconditioned flexible GMRES on the deformed collocation system, preconditioned by
+/// the undeformed solver. None when it does not reach 1e-12 relative in 120 iterations.
+fn gmres(p: &SbtProblem, pre: &SbtSolver, v: &[Vec3]) -> Result<Option<Vec<Vec3>>, NonlinearError> {
+    let q = assemble_matrix(p.centreline(), p.filament_radius(), p.viscosity(), p.collocation());
+    let n = q.nrows();
+    let matvec = |x: &[f64]| -> Vec<f64> {
+        let mut y = vec![0.0; n];
+        for j in 0..n {
+            let xj = x[j];
+            if xj != 0.0 {
+                for (yi, qi) in y.iter_mut().zip(q.col(j).iter()) {
+                    *yi += qi * xj;
+                }
+            }
+        }
+        y
+    };
+    let precond = |r: &[f64]| -> Result<Vec<f64>, NonlinearError> {
+        let vv: Vec<Vec3> = r.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let k = pre.solve_velocities(&vv)?;
+        Ok(k.force_density().iter().flat_map(|k| k.iter().copied()).collect())
+    };
+    let b: Vec<f64> = v.iter().flat_map(|x| x.iter().copied()).collect();
+    let bnorm = b.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if bnorm == 0.0 {
+        return Ok(Some(vec![[0.0; 3]; v.len()]));
+    }
+    let m = 60;
+    let mut x = vec![0.0; n];
+    for _restart in 0..2 {
+        let ax = matvec(&x);
+        let r: Vec<f64> = b.iter().zip(&ax).map(|(b, a)| b - a).collect();
+        let beta = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if beta <= 1e-12 * bnorm {
+            break;
+        }
+        let mut vs: Vec<Vec<f64>> = vec![r.iter().map(|x| x / beta).collect()];
+        let mut zs: Vec<Vec<f64>> = Vec::new();
+        let mut hm = vec![vec![0.0; m]; m + 1];
+        let (mut cs, mut sn) = (vec![0.0; m], vec![0.0; m]);
+        let mut gv = vec![0.0; m + 1];
+        gv[0] = beta;
+        let mut k_used = 0;
+        for k in 0..m {
+            let z = precond(&vs[k])?;
+            let mut w = matvec(&z);
+            zs.push(z);
+            for i in 0..=k {
+                let hik = w.iter().zip(&vs[i]).map(|(a, b)| a * b).sum::<f64>();
+                hm[i][k] = hik;
+                for (wj, vj) in w.iter_mut().zip(&vs[i]) {
+                    *wj -= hik * vj;
+                }
+            }
+            let hn = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            hm[k + 1][k] = hn;
+            for i in 0..k {
+                let t = cs[i] * hm[i][k] + sn[i] * hm[i + 1][k];
+                hm[i + 1][k] = -sn[i] * hm[i][k] + cs[i] * hm[i + 1][k];
+                hm[i][k] = t;
+            }
+            let d = hm[k][k].hypot(hm[k + 1][k]);
+            cs[k] = hm[k][k] / d;
+            sn[k] = hm[k + 1][k] / d;
+            hm[k][k] = d;
+            hm[k + 1][k] = 0.0;
+            gv[k + 1] = -sn[k] * gv[k];
+            gv[k] *= cs[k];
+            k_used = k + 1;
+            if gv[k + 1].abs() <= 1e-12 * bnorm || hn == 0.0 {
+                break;
+            }
+            vs.push(w.iter().map(|x| x / hn).collect());
+        }
+        // Back substitution.
+        let mut yk = vec![0.0; k_used];
+        for i in (0..k_used).rev() {
+            let mut s = gv[i];
+            for j in i + 1..k_used {
+                s -= hm[i][j] * yk[j];
+            }
+            yk[i] = s / hm[i][i];
+        }
+        for (j, z) in zs.iter().enumerate().take(k_used) {
+            for (xi, zi) in x.iter_mut().zip(z) {
+                *xi += yk[j] * zi;
+            }
+        }
+    }
+    let ax = matvec(&x);
+    let res = b.iter().zip(&ax).map(|(b, a)| (b - a) * (b - a)).sum::<f64>().sqrt();
+    if !(res <= 1e-10 * bnorm) {
+        return Ok(None);
+    }
+    let _ = norm([0.0; 3]);
+    Ok(Some(x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()))
+}

@@ -1,0 +1,413 @@
+//! Newton's method on the collocation equations and load continuation from the rest state.
+
+use super::NonlinearError;
+use super::collocation::{Correction, Discretisation, Extra, Linearisation, Mesh, State};
+use super::hydro::{self, NonlocalLoad};
+use super::loads::{EndLoad, LocalLoad};
+use super::rest::RestShape;
+use super::solution::{NonlinearSolution, NonlinearWarning, SolverStats};
+use super::system::{Model, Units};
+use crate::vec3::Vec3;
+use std::sync::Arc;
+
+/// Every load on the rod: local densities, the end load and an optional nonlocal drag.
+#[derive(Debug, Clone, Default)]
+pub struct LoadSet {
+    pub local: Vec<Arc<dyn LocalLoad>>,
+    pub end: EndLoad,
+    pub nonlocal: Option<NonlocalLoad>,
+}
+
+impl LoadSet {
+    pub fn new() -> Self {
+        Self::default()
+    }
+    pub fn with_local(mut self, load: impl LocalLoad + 'static) -> Self {
+        self.local.push(Arc::new(load));
+        self
+    }
+    pub fn with_end(mut self, end: EndLoad) -> Self {
+        self.end = end;
+        self
+    }
+    pub fn with_nonlocal(mut self, load: NonlocalLoad) -> Self {
+        self.nonlocal = Some(load);
+        self
+    }
+    /// True when every load is conservative (dead forces and couples, field torques) except
+    /// possibly for end loads through a fixed point, which are conservative too.
+    pub fn is_conservative(&self) -> bool {
+        self.nonlocal.is_none() && self.local.iter().all(|l| l.is_conservative())
+    }
+}
+
+/// The geometrically exact clamped-free rod: stiffnesses, discretisation and solver settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NonlinearRod {
+    bending: f64,
+    twist: f64,
+    discretisation: Discretisation,
+    /// Newton stops when max |correction| <= tolerance (1 + max |x|) in internal units.
+    tolerance: f64,
+    max_iterations: usize,
+    check_contact: bool,
+}
+
+/// Failure of one Newton solve (not an error yet: continuation retries with a smaller step).
+#[derive(Debug, Clone)]
+pub(crate) struct NewtonFailure {
+    pub residual: f64,
+    pub iterations: usize,
+    pub error: Option<NonlinearError>,
+}
+
+/// A converged Newton solve: the linearisation at the solution and the iterations taken.
+pub(crate) struct Converged {
+    pub lin: Linearisation,
+    pub iterations: usize,
+    pub k_nonlocal: Option<Vec<Vec3>>,
+}
+
+/// The pseudo-arclength condition <t_x, x - x0> wx + t_l (lambda - lambda0) wl = ds.
+pub(crate) struct Arclength<'a> {
+    pub tx: &'a [f64],
+    pub tl: f64,
+    pub x0: &'a [f64],
+    pub l0: f64,
+    pub ds: f64,
+    pub wx: f64,
+    pub wl: f64,
+}
+
+/// The model and the nonlocal load of one problem.
+#[derive(Debug, Clone)]
+pub(crate) struct Setup {
+    pub model: Arc<Model>,
+    pub loads: LoadSet,
+}
+
+pub(crate) fn flatten(state: &State) -> Vec<f64> {
+    state.joints.iter().flat_map(|y| y.iter().copied()).collect()
+}
+
+impl NonlinearRod {
+    /// Rod with bending stiffness A and twist stiffness C (N m^2) and the default
+    /// discretisation.
+    pub fn new(bending: f64, twist: f64) -> Result<Self, NonlinearError> {
+        for (name, value) in [("bending_stiffness", bending), ("twist_stiffness", twist)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(NonlinearError::NotPositive { name, value });
+            }
+        }
+        let ratio = twist / bending;
+        if !(1e-6..=1e6).contains(&ratio) {
+            return Err(NonlinearError::BadInput {
+                name: "twist_stiffness / bending_stiffness",
+                value: ratio,
+                reason: "C/A must lie in [1e-6, 1e6]",
+            });
+        }
+        Ok(NonlinearRod {
+            bending,
+            twist,
+            discretisation: Discretisation::default(),
+            tolerance: 1e-10,
+            max_iterations: 30,
+            check_contact: true,
+        })
+    }
+    pub fn with_discretisation(mut self, d: Discretisation) -> Result<Self, NonlinearError> {
+        d.check()?;
+        self.discretisation = d;
+        Ok(self)
+    }
+    /// Newton tolerance on the correction (relative, internal units), default 1e-10.
+    pub fn with_tolerance(mut self, tolerance: f64) -> Result<Self, NonlinearError> {
+        if !(tolerance.is_finite() && tolerance > 0.0 && tolerance < 1e-3) {
+            return Err(NonlinearError::BadInput {
+                name: "tolerance",
+                value: tolerance,
+                reason: "must lie in (0, 1e-3)",
+            });
+        }
+        self.tolerance = tolerance;
+        Ok(self)
+    }
+    /// Turns the self-contact check off (it is on by default).
+    pub fn without_contact_check(mut self) -> Self {
+        self.check_contact = false;
+        self
+    }
+    pub fn bending_stiffness(&self) -> f64 {
+        self.bending
+    }
+    pub fn twist_stiffness(&self) -> f64 {
+        self.twist
+    }
+    pub fn discretisation(&self) -> &Discretisation {
+        &self.discretisation
+    }
+
+    pub(crate) fn setup(&self, rest: &RestShape, loads: &LoadSet) -> Setup {
+        let units = Units::new(rest.length_unit(), self.bending);
+        let surrogate = loads.nonlocal.as_ref().map(|n| (n.hydro.surrogate(), n.motion));
+        let model = Model {
+            rest: *rest,
+            a_over_c: self.bending / self.twist,
+            units,
+            omega0: rest.darboux().map(|v| v * units.len),
+            local: loads.local.clone(),
+            end: loads.end,
+            surrogate,
+            nonlocal_scaling: super::loads::Scaling::Linear,
+        };
+        Setup { model: Arc::new(model), loads: loads.clone() }
+    }
+
+    /// Panels for a largest local rate `rate` (internal units).
+    pub(crate) fn panels_for(&self, length: f64, rate: f64) -> Result<usize, NonlinearError> {
+        let d = &self.discretisation;
+        let needed = (length * rate / d.max_turning).ceil();
+        let needed = if needed.is_finite() { needed as usize } else { usize::MAX };
+        if needed > d.max_panels {
+            return Err(NonlinearError::TooManyPanels { needed, max: d.max_panels });
+        }
+        Ok(needed.max(d.min_panels))
+    }
+
+    /// The mesh for the rest shape.
+    pub(crate) fn initial_mesh(&self, setup: &Setup) -> Result<Mesh, NonlinearError> {
+        let m = &setup.model;
+        let length = m.rest.length() / m.units.len;
+        let rate = crate::vec3::norm(m.omega0);
+        Ok(Mesh::new(self.panels_for(length, rate)?, length, self.discretisation.stages))
+    }
+
+    /// Newton at fixed lambda (arc = None) or on the pseudo-arclength condition.
+    pub(crate) fn newton(
+        &self,
+        setup: &Setup,
+        mesh: &Mesh,
+        state: &mut State,
+        arc: Option<&Arclength<'_>>,
+        extra_loads: &[&dyn LocalLoad],
+    ) -> Result<Converged, NewtonFailure> {
+        let nonlocal = setup.loads.nonlocal.as_ref();
+        let max_it = if nonlocal.is_some() { 3 * self.max_iterations } else { self.max_iterations };
+        let mut best = f64::INFINITY;
+        let fail = |residual, iterations, error| Err(NewtonFailure { residual, iterations, error });
+        for it in 0..max_it {
+            let knl = match nonlocal {
+                Some(nl) => match hydro::evaluate(nl, &setup.model, mesh, state) {
+                    Ok(k) => Some(k),
+                    Err(e) => return fail(f64::NAN, it, Some(e)),
+                },
+                None => None,
+            };
+            let extra = Extra { k_nonlocal: knl.as_deref(), loads: extra_loads, jacobian_at_zero_load: false };
+            let lin = match Linearisation::new(&setup.model, mesh, state, &extra) {
+                Ok(l) => l,
+                Err(e) => return fail(f64::NAN, it, Some(e)),
+            };
+            let scale = 1.0 + state.max_abs();
+            let res = lin.residual;
+            if !res.is_finite() || (it > 3 && res > 1e8 * best) {
+                return fail(res, it, None);
+            }
+            best = best.min(res);
+            let corr = lin.solve();
+            let dl = match arc {
+                None => 0.0,
+                Some(a) => arclength_dlambda(a, state, &corr),
+            };
+            let step = corr.a.iter().zip(&corr.b).fold(0.0f64, |m, (a, b)| m.max((a + b * dl).abs()));
+            if !(step.is_finite() && dl.is_finite()) {
+                return fail(res, it, None);
+            }
+            lin.apply(mesh, state, &corr, dl);
+            // Converged when the correction is below the tolerance: the state is then within
+            // about that of the discrete solution (quadratically less for the exact Jacobian).
+            if step <= self.tolerance * scale && dl.abs() <= self.tolerance * (1.0 + state.lambda.abs()) {
+                return Ok(Converged { lin, iterations: it + 1, k_nonlocal: knl });
+            }
+        }
+        fail(best, max_it, None)
+    }
+
+    /// Equilibrium under `loads` at load parameter `lambda`, by continuation in the load from
+    /// the rest state: the first predictor is the linear solution (the tangent at lambda = 0),
+    /// steps double after easy Newton solves and shrink by 4 after failures. Refines the mesh
+    /// when the deformed rod turns faster than the discretisation allows, and checks
+    /// self-contact.
+    pub fn solve(&self, rest: &RestShape, loads: &LoadSet, lambda: f64) -> Result<NonlinearSolution, NonlinearError> {
+        if !lambda.is_finite() {
+            return Err(NonlinearError::BadInput { name: "load parameter", value: lambda, reason: "must be finite" });
+        }
+        let setup = self.setup(rest, loads);
+        let mesh = self.initial_mesh(&setup)?;
+        let state = State::rest(&setup.model, &mesh);
+        self.continue_to(setup, mesh, state, lambda, 0)
+    }
+
+    /// Equilibrium at `lambda` by continuation from a previous solution of the same rod and
+    /// rest shape (e.g. a post-buckled state, or the previous point of a sweep); `loads` may
+    /// differ from the ones `from` was solved with.
+    pub fn solve_from(
+        &self,
+        from: &NonlinearSolution,
+        loads: &LoadSet,
+        lambda: f64,
+    ) -> Result<NonlinearSolution, NonlinearError> {
+        if !lambda.is_finite() {
+            return Err(NonlinearError::BadInput { name: "load parameter", value: lambda, reason: "must be finite" });
+        }
+        let setup = self.setup(&from.model.rest, loads);
+        let mesh = from.mesh.clone();
+        let state = from.state.clone();
+        // Converge first at the old load with the new loads, then continue.
+        self.continue_to(setup, mesh, state, lambda, 0)
+    }
+
+    fn continue_to(
+        &self,
+        setup: Setup,
+        mut mesh: Mesh,
+        mut state: State,
+        target: f64,
+        mut remeshes: usize,
+    ) -> Result<NonlinearSolution, NonlinearError> {
+        let mut total_it = 0;
+        let mut steps = 0;
+        loop {
+            let start = state.lambda;
+            let mut conv = match self.newton(&setup, &mesh, &mut state, None, &[]) {
+                Ok(c) => c,
+                Err(f) => return Err(no_convergence(f, target, start, target - start)),
+            };
+            total_it += conv.iterations;
+            let mut step = target - state.lambda;
+            while state.lambda != target {
+                let tangent = conv.lin.solve();
+                let lam_try = if (target - state.lambda).abs() <= step.abs() * (1.0 + 1e-12) {
+                    target
+                } else {
+                    state.lambda + step
+                };
+                let mut trial = state.clone();
+                conv.lin.apply(&mesh, &mut trial, &tangent, lam_try - state.lambda);
+                trial.lambda = lam_try;
+                match self.newton(&setup, &mesh, &mut trial, None, &[]) {
+                    Ok(c) => {
+                        total_it += c.iterations;
+                        steps += 1;
+                        let easy = c.iterations <= 4;
+                        state = trial;
+                        conv = c;
+                        if easy {
+                            step *= 2.0;
+                        }
+                    }
+                    Err(f) => {
+                        total_it += f.iterations;
+                        if let Some(e @ NonlinearError::SelfContact { .. }) = f.error {
+                            return Err(e);
+                        }
+                        step *= 0.25;
+                        if step.abs() < 1e-7 * target.abs().max(f64::MIN_POSITIVE) {
+                            return Err(no_convergence(f, target, state.lambda, step));
+                        }
+                    }
+                }
+            }
+            // Discretisation check on the deformed rod.
+            let d = &self.discretisation;
+            if conv.lin.turning > 1.25 * d.max_turning && remeshes < 4 {
+                let rate = conv.lin.turning / mesh.h;
+                let panels = self.panels_for(mesh.h * mesh.panels as f64, 1.1 * rate)?;
+                if panels > mesh.panels {
+                    let finer = Mesh::new(panels, mesh.h * mesh.panels as f64, d.stages);
+                    state = state.remeshed(&mesh, &finer);
+                    mesh = finer;
+                    remeshes += 1;
+                    continue;
+                }
+            }
+            let mut warnings = Vec::new();
+            if conv.lin.turning > 1.25 * d.max_turning {
+                warnings.push(NonlinearWarning::CoarseDiscretisation {
+                    turning: conv.lin.turning,
+                    max_turning: d.max_turning,
+                });
+            }
+            let stats = SolverStats {
+                newton_iterations: total_it,
+                continuation_steps: steps,
+                residual: conv.lin.residual,
+                panels: mesh.panels,
+                stages: mesh.stages(),
+                turning: conv.lin.turning,
+                remeshes,
+            };
+            let sol = NonlinearSolution::new(self, setup, mesh, state, conv.k_nonlocal, stats, warnings);
+            if self.check_contact {
+                super::contact::check(&sol)?;
+            }
+            return Ok(sol);
+        }
+    }
+
+    /// The paper's linear theory evaluated with this discretisation: one Newton step from the
+    /// rest state with the unloaded Jacobian, i.e. the loads on the undeformed configuration.
+    /// Returns the tip displacement (m).
+    pub fn linear_tip_displacement(
+        &self,
+        rest: &RestShape,
+        loads: &LoadSet,
+        lambda: f64,
+    ) -> Result<Vec3, NonlinearError> {
+        let setup = self.setup(rest, loads);
+        let mesh = self.initial_mesh(&setup)?;
+        let mut state = State::rest(&setup.model, &mesh);
+        state.lambda = lambda;
+        let knl = match &setup.loads.nonlocal {
+            Some(nl) => Some(hydro::evaluate(nl, &setup.model, &mesh, &state)?),
+            None => None,
+        };
+        let extra = Extra { k_nonlocal: knl.as_deref(), loads: &[], jacobian_at_zero_load: true };
+        let lin = Linearisation::new(&setup.model, &mesh, &state, &extra)?;
+        let corr = lin.solve();
+        let p = mesh.panels;
+        let l = setup.model.units.len;
+        Ok([corr.a[13 * p] * l, corr.a[13 * p + 1] * l, corr.a[13 * p + 2] * l])
+    }
+}
+
+fn no_convergence(f: NewtonFailure, target: f64, reached: f64, step: f64) -> NonlinearError {
+    if let Some(e) = f.error {
+        if matches!(e, NonlinearError::SelfContact { .. } | NonlinearError::Sbt(_)) {
+            return e;
+        }
+    }
+    NonlinearError::NoConvergence { target, reached, step, residual: f.residual, iterations: f.iterations }
+}
+
+/// dlambda that puts the corrected point on the arclength condition.
+fn arclength_dlambda(a: &Arclength<'_>, state: &State, corr: &Correction) -> f64 {
+    let x: Vec<f64> = flatten(state);
+    let mut num = a.ds - a.wl * a.tl * (state.lambda - a.l0);
+    let mut den = a.wl * a.tl;
+    let mut sx = 0.0;
+    let mut sb = 0.0;
+    for i in 0..x.len() {
+        sx += a.tx[i] * (x[i] + corr.a[i] - a.x0[i]);
+        sb += a.tx[i] * corr.b[i];
+    }
+    num -= a.wx * sx;
+    den += a.wx * sb;
+    num / den
+}
+
+/// Weighted inner product of two (x, lambda) vectors.
+pub(crate) fn inner(wx: f64, wl: f64, x: &[f64], l: f64, y: &[f64], m: f64) -> f64 {
+    wx * x.iter().zip(y).map(|(a, b)| a * b).sum::<f64>() + wl * l * m
+}
