@@ -219,6 +219,7 @@ pub(crate) struct Linearisation {
     /// max |residual| (internal units).
     pub residual: f64,
     /// Sign of det of the full collocation Jacobian.
+    #[cfg_attr(not(test), allow(dead_code))]
     pub det_sign: f64,
     /// Largest h nu over the mesh.
     pub turning: f64,
@@ -321,11 +322,6 @@ impl Linearisation {
         let mut b = self.rhs_lambda.clone();
         self.band.solve(&mut b);
         Correction { a, b }
-    }
-
-    /// Solves J x = v for a condensed vector v (rows ordered as the banded system).
-    pub fn solve_vector(&self, v: &mut [f64]) {
-        self.band.solve(v);
     }
 
     /// Applies dy = a + b dlambda to the joints and the matching stage corrections.

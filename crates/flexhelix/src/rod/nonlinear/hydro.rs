@@ -9,7 +9,6 @@
 
 use super::NonlinearError;
 use super::collocation::{Mesh, State};
-use super::gauss::basis;
 use super::loads::Motion;
 use super::rest::RestShape;
 use super::rotation;
@@ -17,7 +16,7 @@ use super::system::Model;
 use crate::geometry::Frame;
 use crate::rft::Rft;
 use crate::sbt::{Centreline, Collocation, CurveDiscretisation, SbtProblem, SbtSolver, assemble_matrix};
-use crate::vec3::{Vec3, norm};
+use crate::vec3::Vec3;
 use std::fmt;
 use std::sync::Arc;
 
@@ -227,31 +226,88 @@ impl NonlocalHydro for SbtDrag {
         let mids: Vec<f64> = c.segments().iter().map(|s| s.s_mid).collect();
         let v: Vec<Vec3> = c.segments().iter().map(|s| velocity(s.s_mid, s.mid)).collect();
         let k = self.solve(c, &v)?;
-        Ok(shape.node_arc_lengths().into_iter().map(|s| interpolate_cubic(&mids, &k, s)).collect())
+        let spline = CubicSpline::new(&mids, &k);
+        Ok(shape.node_arc_lengths().into_iter().map(|s| spline.eval(s)).collect())
     }
     fn surrogate(&self) -> Rft {
         self.surrogate
     }
 }
 
-/// Cubic Lagrange interpolation of values at increasing points `x` (4 nearest points).
-pub(crate) fn interpolate_cubic(x: &[f64], v: &[Vec3], s: f64) -> Vec3 {
-    let n = x.len();
-    if n < 4 {
-        let i = x.partition_point(|&p| p <= s).saturating_sub(1).min(n - 1);
-        return v[i];
-    }
-    let i = x.partition_point(|&p| p <= s);
-    let start = i.saturating_sub(2).min(n - 4);
-    let pts = &x[start..start + 4];
-    let w = basis(pts, s);
-    let mut out = [0.0; 3];
-    for (j, wj) in w.iter().enumerate() {
-        for c in 0..3 {
-            out[c] += wj * v[start + j][c];
+/// Natural cubic spline through vector values at increasing points (C2, so that the
+/// collocation keeps its order on the interpolated slender-body force density); linear
+/// beyond the end points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CubicSpline {
+    x: Vec<f64>,
+    v: Vec<Vec3>,
+    /// Second derivatives at the points.
+    m: Vec<Vec3>,
+}
+
+impl CubicSpline {
+    /// Spline through (x_i, v_i); x strictly increasing, at least 2 points.
+    pub fn new(x: &[f64], v: &[Vec3]) -> Self {
+        let n = x.len();
+        let mut m = vec![[0.0; 3]; n];
+        if n >= 3 {
+            // Tridiagonal system for the interior second derivatives (Thomas algorithm).
+            let mut diag = vec![0.0; n];
+            let mut rhs = vec![[0.0; 3]; n];
+            let mut sup = vec![0.0; n];
+            for i in 1..n - 1 {
+                let (h0, h1) = (x[i] - x[i - 1], x[i + 1] - x[i]);
+                diag[i] = 2.0 * (h0 + h1);
+                sup[i] = h1;
+                for c in 0..3 {
+                    rhs[i][c] = 6.0 * ((v[i + 1][c] - v[i][c]) / h1 - (v[i][c] - v[i - 1][c]) / h0);
+                }
+            }
+            for i in 2..n - 1 {
+                let w = (x[i] - x[i - 1]) / diag[i - 1];
+                diag[i] -= w * sup[i - 1];
+                for c in 0..3 {
+                    rhs[i][c] -= w * rhs[i - 1][c];
+                }
+            }
+            for i in (1..n - 1).rev() {
+                for c in 0..3 {
+                    let next = if i + 1 < n - 1 { m[i + 1][c] } else { 0.0 };
+                    m[i][c] = (rhs[i][c] - sup[i] * next) / diag[i];
+                }
+            }
         }
+        CubicSpline { x: x.to_vec(), v: v.to_vec(), m }
     }
-    out
+
+    /// Value at s.
+    pub fn eval(&self, s: f64) -> Vec3 {
+        let (x, v, m) = (&self.x, &self.v, &self.m);
+        let n = x.len();
+        if n == 1 {
+            return v[0];
+        }
+        let i = x.partition_point(|&p| p <= s).clamp(1, n - 1) - 1;
+        let h = x[i + 1] - x[i];
+        let mut out = [0.0; 3];
+        if s < x[0] || s > x[n - 1] {
+            // Linear extension with the end slope S'(x_0) or S'(x_n-1).
+            for c in 0..3 {
+                let d = (v[i + 1][c] - v[i][c]) / h;
+                out[c] = if s < x[0] {
+                    v[0][c] + (d - h * (2.0 * m[i][c] + m[i + 1][c]) / 6.0) * (s - x[0])
+                } else {
+                    v[n - 1][c] + (d + h * (m[i][c] + 2.0 * m[i + 1][c]) / 6.0) * (s - x[n - 1])
+                };
+            }
+            return out;
+        }
+        let (a, b) = ((x[i + 1] - s) / h, (s - x[i]) / h);
+        for c in 0..3 {
+            out[c] = a * v[i][c] + b * v[i + 1][c] + ((a * a * a - a) * m[i][c] + (b * b * b - b) * m[i + 1][c]) * h * h / 6.0;
+        }
+        out
+    }
 }
 
 /// Right-preconditioned flexible GMRES on the deformed collocation system, preconditioned by
@@ -348,6 +404,28 @@ fn gmres(p: &SbtProblem, pre: &SbtSolver, v: &[Vec3]) -> Result<Option<Vec<Vec3>
     if !(res <= 1e-10 * bnorm) {
         return Ok(None);
     }
-    let _ = norm([0.0; 3]);
     Ok(Some(x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spline_is_exact_for_lines_and_accurate_for_smooth_data() {
+        let x: Vec<f64> = (0..40).map(|i| 0.5 + i as f64).collect();
+        let line: Vec<Vec3> = x.iter().map(|&t| [2.0 * t - 1.0, -t, 3.0]).collect();
+        let sp = CubicSpline::new(&x, &line);
+        for s in [0.0, 0.7, 13.3, 39.5, 40.0] {
+            let v = sp.eval(s);
+            assert!((v[0] - (2.0 * s - 1.0)).abs() < 1e-12 && (v[1] + s).abs() < 1e-12, "{s}: {v:?}");
+        }
+        let f = |t: f64| (0.2 * t).sin();
+        let vals: Vec<Vec3> = x.iter().map(|&t| [f(t), 0.0, 0.0]).collect();
+        let sp = CubicSpline::new(&x, &vals);
+        // Interior: O(h^4) (h = 1, wavenumber 0.2).
+        for s in [10.25, 20.6, 30.1] {
+            assert!((sp.eval(s)[0] - f(s)).abs() < 2e-4, "{s}");
+        }
+    }
 }

@@ -105,10 +105,6 @@ impl Banded {
         Banded { n, kl, ku, ld, ab: vec![0.0; ld * n], piv: vec![0; n] }
     }
 
-    pub fn n(&self) -> usize {
-        self.n
-    }
-
     #[inline]
     fn idx(&self, i: usize, j: usize) -> usize {
         debug_assert!(i + self.ku >= j && j + self.kl >= i, "({i}, {j}) outside the band");
@@ -202,6 +198,7 @@ impl Banded {
     }
 
     /// Solves A^T x = b in place after [`Banded::factor`].
+    #[cfg(test)]
     pub fn solve_transpose(&self, b: &mut [f64]) {
         let (n, kl, ku, ld) = (self.n, self.kl, self.ku, self.ld);
         let kv = kl + ku;

@@ -35,7 +35,7 @@ mod system;
 
 pub use collocation::Discretisation;
 pub use continuation::{Branch, BranchPoint, ContinuationOptions, CriticalKind, CriticalPoint};
-pub use hydro::{NonlocalHydro, NonlocalLoad, SbtDrag, ShapeView};
+pub use hydro::{CubicSpline, NonlocalHydro, NonlocalLoad, SbtDrag, ShapeView};
 pub use loads::{
     DeadForce, EndLoad, FieldTorque, LineOfAction, LocalLoad, LocalValue, Motion, Node, RftDrag, Scaling,
 };

@@ -40,6 +40,10 @@ pub enum NonlinearWarning {
     /// The surface strain a |Omega - Omega0| exceeds 0.1: the rod theory (inextensible,
     /// linear elastic) is stretched.
     LargeStrain { max_strain: f64 },
+    /// The Jacobian was singular somewhere between the start and the target load (the count of
+    /// negative real eigenvalues of the shooting matrix changed): the equilibrium found may be
+    /// unstable or on another branch than the one from rest; use continuation to see.
+    PassedCriticalPoint { start_count: usize, end_count: usize },
 }
 
 /// Tip quantities (SI, lab).

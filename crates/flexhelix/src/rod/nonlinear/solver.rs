@@ -285,6 +285,7 @@ impl NonlinearRod {
                 Err(f) => return Err(no_convergence(f, target, start, target - start)),
             };
             total_it += conv.iterations;
+            let start_count = conv.lin.shooting_count()?.0;
             let mut step = target - state.lambda;
             while state.lambda != target {
                 let tangent = conv.lin.solve();
@@ -333,6 +334,10 @@ impl NonlinearRod {
                 }
             }
             let mut warnings = Vec::new();
+            let end_count = conv.lin.shooting_count()?.0;
+            if end_count != start_count {
+                warnings.push(NonlinearWarning::PassedCriticalPoint { start_count, end_count });
+            }
             if conv.lin.turning > 1.25 * d.max_turning {
                 warnings.push(NonlinearWarning::CoarseDiscretisation {
                     turning: conv.lin.turning,
