@@ -31,8 +31,9 @@ fn small_end_force_matches_the_linear_rod() {
     // The linear theory of this discretisation is the exact linear solver's.
     assert!((own[2] / lin.dz() - 1.0).abs() < 1e-9);
     // A tip force off the axis turns the helix: dz has a 7 % correction at dz/L = 1e-3, linear in the load.
-    let r1 = sol.dz() / lin.dz() - 1.0;
-    let r2 = rod.solve(&rest, &loads, 0.5).unwrap().dz() / (0.5 * lin.dz()) - 1.0;
+    assert!((sol.dz() / lin.dz() - 1.0).abs() < 0.08);
+    let r1 = rod.solve(&rest, &loads, 0.1).unwrap().dz() / (0.1 * lin.dz()) - 1.0;
+    let r2 = rod.solve(&rest, &loads, 0.05).unwrap().dz() / (0.05 * lin.dz()) - 1.0;
     assert!((r1 / r2 - 2.0).abs() < 0.05, "{r1} {r2}");
 }
 
