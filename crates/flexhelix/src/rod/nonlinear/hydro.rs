@@ -101,8 +101,9 @@ const DENSE_MAX: usize = 400;
 /// The paper's slender-body theory on the deformed centreline: N tangent segments of equal
 /// arc length through the deformed r(s) and t(s) (as `CurveDiscretisation::Tangent` on the
 /// helix), no-slip at the collocation points of the deformed material normal d1, Q K = v solved
-/// at every Newton iterate. The segment values K_beta are carried to the collocation nodes by
-/// cubic interpolation in s (piecewise-constant K would make the collocation first order).
+/// at every Newton iterate. The segment values K_beta are carried to the collocation nodes by a
+/// cubic spline in s of their material-frame components (piecewise-constant K would make the
+/// collocation first order).
 #[derive(Debug)]
 pub struct SbtDrag {
     viscosity: f64,
@@ -226,8 +227,11 @@ impl NonlocalHydro for SbtDrag {
         let mids: Vec<f64> = c.segments().iter().map(|s| s.s_mid).collect();
         let v: Vec<Vec3> = c.segments().iter().map(|s| velocity(s.s_mid, s.mid)).collect();
         let k = self.solve(c, &v)?;
-        let spline = CubicSpline::new(&mids, &k);
-        Ok(shape.node_arc_lengths().into_iter().map(|s| spline.eval(s)).collect())
+        // Interpolate material-frame components, nearly constant along a helix (lab
+        // components turn with the coil and would need a much finer spline).
+        let kb: Vec<Vec3> = mids.iter().zip(&k).map(|(&s, k)| shape.frame(s).to_frame(*k)).collect();
+        let spline = CubicSpline::new(&mids, &kb);
+        Ok(shape.node_arc_lengths().into_iter().map(|s| shape.frame(s).to_lab(spline.eval(s))).collect())
     }
     fn surrogate(&self) -> Rft {
         self.surrogate
