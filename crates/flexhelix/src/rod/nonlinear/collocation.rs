@@ -48,6 +48,12 @@ impl Default for Discretisation {
 }
 
 impl Discretisation {
+    /// Exactly `panels` panels of `stages` points, whatever the deformation (convergence
+    /// studies; the solution warns when the mesh is coarser than `max_turning` = 0.5 asks).
+    pub fn fixed(panels: usize, stages: usize) -> Self {
+        Discretisation { stages, max_turning: 0.5, min_panels: panels, max_panels: panels }
+    }
+
     pub(crate) fn check(&self) -> Result<(), NonlinearError> {
         if !(1..=12).contains(&self.stages) {
             return Err(NonlinearError::BadDiscretisation {

@@ -169,6 +169,9 @@ impl NonlinearRod {
         let d = &self.discretisation;
         let needed = (length * rate / d.max_turning).ceil();
         let needed = if needed.is_finite() { needed as usize } else { usize::MAX };
+        if needed > d.max_panels && d.min_panels == d.max_panels {
+            return Ok(d.max_panels);
+        }
         if needed > d.max_panels {
             return Err(NonlinearError::TooManyPanels { needed, max: d.max_panels });
         }
