@@ -191,10 +191,6 @@ impl State {
         State { joints, stages, lambda: self.lambda }
     }
 
-    /// max |x| over all components.
-    pub fn max_abs(&self) -> f64 {
-        self.joints.iter().chain(&self.stages).flat_map(|y| y.iter()).fold(0.0f64, |m, v| m.max(v.abs()))
-    }
 }
 
 /// One panel's condensed linearisation.

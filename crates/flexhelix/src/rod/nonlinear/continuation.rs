@@ -21,7 +21,7 @@
 //! (a flutter instability, complex eigenvalues crossing, is not detected).
 
 use super::NonlinearError;
-use super::collocation::{Correction, Extra, Linearisation, Mesh, State};
+use super::collocation::{Correction, Linearisation, Mesh, State};
 use super::loads::{LineOfAction, Scaling};
 use super::rest::RestShape;
 use super::solution::{NonlinearSolution, NonlinearWarning, SolverStats};
@@ -333,12 +333,7 @@ impl NonlinearRod {
 
     /// (scaling, dz of the linear theory at lambda = 1) when every load scales alike.
     fn linear_unit_dz(&self, rest: &RestShape, loads: &LoadSet) -> Result<Option<(Scaling, f64)>, NonlinearError> {
-        let _ = Extra { k_nonlocal: None, loads: &[], jacobian_at_zero_load: true };
-        let scalings: Vec<Scaling> = std::iter::once(loads.end.scaling)
-            .filter(|_| loads.end.force != [0.0; 3] || loads.end.couple != [0.0; 3])
-            .chain(loads.nonlocal.iter().map(|_| Scaling::Linear))
-            .collect();
-        // Local loads do not expose their scaling: probe it from two load values instead.
+        // Loads do not expose their scaling: probe it from two load values.
         let d1 = dot(rest.axis(), self.linear_tip_displacement(rest, loads, 1.0)?);
         let d2 = dot(rest.axis(), self.linear_tip_displacement(rest, loads, 2.0)?);
         let scaling = if (d2 - 2.0 * d1).abs() <= 1e-9 * d2.abs().max(1e-300) {
@@ -348,9 +343,6 @@ impl NonlinearRod {
         } else {
             return Ok(None);
         };
-        if scalings.iter().any(|s| *s != scaling) && d1 != 0.0 {
-            return Ok(None);
-        }
         Ok(Some((scaling, d1)))
     }
 

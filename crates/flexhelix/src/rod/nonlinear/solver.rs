@@ -212,7 +212,6 @@ impl NonlinearRod {
                 Ok(l) => l,
                 Err(e) => return fail(f64::NAN, it, Some(e)),
             };
-            let scale = 1.0 + state.max_abs();
             let res = lin.residual;
             if !res.is_finite() || (it > 3 && res > 1e8 * best) {
                 return fail(res, it, None);
@@ -223,14 +222,16 @@ impl NonlinearRod {
                 None => 0.0,
                 Some(a) => arclength_dlambda(a, state, &corr),
             };
-            let step = corr.a.iter().zip(&corr.b).fold(0.0f64, |m, (a, b)| m.max((a + b * dl).abs()));
-            if !(step.is_finite() && dl.is_finite()) {
+            let (step, size) = group_sizes(state, &corr, dl);
+            if !(step.iter().all(|v| v.is_finite()) && dl.is_finite()) {
                 return fail(res, it, None);
             }
             lin.apply(mesh, state, &corr, dl);
-            // Converged when the correction is below the tolerance: the state is then within
-            // about that of the discrete solution (quadratically less for the exact Jacobian).
-            if step <= self.tolerance * scale && dl.abs() <= self.tolerance * (1.0 + state.lambda.abs()) {
+            // Converged when the correction of each group (r, q, F, M) is below the tolerance
+            // relative to the group's size: the state is then within about that of the discrete
+            // solution (quadratically less for the exact Jacobian).
+            let small = (0..4).all(|g| step[g] <= self.tolerance * size[g] + 1e-13);
+            if small && dl.abs() <= self.tolerance * (1.0 + state.lambda.abs()) {
                 return Ok(Converged { lin, iterations: it + 1, k_nonlocal: knl });
             }
         }
@@ -397,6 +398,24 @@ fn no_convergence(f: NewtonFailure, target: f64, reached: f64, step: f64) -> Non
         }
     }
     NonlinearError::NoConvergence { target, reached, step, residual: f.residual, iterations: f.iterations }
+}
+
+/// Largest |correction| and largest |value| of the groups r (plus 1), q, F, M over the joints.
+fn group_sizes(state: &State, corr: &Correction, dl: f64) -> ([f64; 4], [f64; 4]) {
+    const GROUPS: [std::ops::Range<usize>; 4] = [0..3, 3..7, 7..10, 10..13];
+    let mut step = [0.0f64; 4];
+    let mut size = [1.0, 1.0, 0.0, 0.0];
+    for (k, y) in state.joints.iter().enumerate() {
+        for (g, range) in GROUPS.iter().enumerate() {
+            for c in range.clone() {
+                let i = 13 * k + c;
+                step[g] = step[g].max((corr.a[i] + corr.b[i] * dl).abs());
+                size[g] = size[g].max(y[c].abs());
+            }
+        }
+    }
+    size[0] += 1.0;
+    (step, size)
 }
 
 /// dlambda that puts the corrected point on the arclength condition.
