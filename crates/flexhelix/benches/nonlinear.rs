@@ -2,7 +2,9 @@
 //! a = 0.01 um, A = C = 3.2e-24 N m^2, eta = 1e-3 Pa s) in axial flow at dz/L about 10 %.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexhelix::rod::nonlinear::{ContinuationOptions, LoadSet, Motion, NonlinearRod, NonlocalLoad, RestShape, RftDrag, SbtDrag};
+use flexhelix::rod::nonlinear::{
+    ContinuationOptions, LoadSet, Motion, NonlinearRod, NonlocalLoad, RestShape, RftDrag, SbtDrag,
+};
 use flexhelix::sbt::Collocation;
 use flexhelix::{Helix, Rft, RftLambda};
 use std::hint::black_box;
@@ -46,7 +48,8 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(rod.continuation(&rest, black_box(&loads), speed, opts).unwrap().points.len()))
     });
     let sbt = Arc::new(SbtDrag::new(&rest, ETA, None, Collocation::Point, rft).unwrap());
-    let sbt_loads = LoadSet::new().with_nonlocal(NonlocalLoad { hydro: sbt, motion: Motion::Flow { velocity: [0.0, 0.0, 1.0] } });
+    let sbt_loads = LoadSet::new()
+        .with_nonlocal(NonlocalLoad { hydro: sbt, motion: Motion::Flow { velocity: [0.0, 0.0, 1.0] } });
     let sol = rod.solve(&rest, &sbt_loads, speed).unwrap();
     eprintln!("close coil SBT: dz/L = {:.4}, {:?}", sol.dz() / h.length(), sol.stats());
     let mut g = c.benchmark_group("nonlinear_sbt");

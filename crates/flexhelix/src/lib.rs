@@ -24,5 +24,5 @@ pub use geometry::{Frame, GeometryError, Helix};
 pub use loads::{Basis, Distributed, EndLoad, LineOfAction, LoadError, Loading, Profile};
 pub use problem::{Extension, LoadCase, Model, Problem, ProblemError, Solution, Warning};
 pub use rft::{Rft, RftLambda};
-pub use rod::{LinearRod, RodError, RodSolution, RodState};
 pub use rod::nonlinear::{LoadSet, NonlinearError, NonlinearRod, NonlinearSolution, RestShape};
+pub use rod::{LinearRod, RodError, RodSolution, RodState};

@@ -44,7 +44,12 @@ fn continuation_reports_the_euler_load() {
     assert_eq!(branch.bifurcations.len(), 1, "{:?}", branch.bifurcations);
     let b = branch.bifurcations[0];
     let rel = b.lambda / euler() - 1.0;
-    eprintln!("Euler load located at {:.12e} = P_c (1 {rel:+.2e}), {:?}, {} points, {dt:?}", b.lambda, b.kind, branch.points.len());
+    eprintln!(
+        "Euler load located at {:.12e} = P_c (1 {rel:+.2e}), {:?}, {} points, {dt:?}",
+        b.lambda,
+        b.kind,
+        branch.points.len()
+    );
     assert!(rel.abs() < 1e-6, "bifurcation at {} vs Euler {}", b.lambda, euler());
     // The isotropic column buckles in any plane: two eigenvalues cross together.
     assert_eq!(b.kind, CriticalKind::Bifurcation { multiplicity: 2 });

@@ -39,7 +39,10 @@ fn uniform_state(h: &Helix, a: f64, c: f64, kappa: f64, tau: f64) -> (Vec3, Vec3
     let e3 = [0.0, 0.0, 1.0];
     let uxe = cross(u_body, e3);
     let uuxe = cross(u_body, uxe);
-    let body = add(add(scale(l, e3), scale((1.0 - (w * l).cos()) / w, uxe)), scale((w * l - (w * l).sin()) / w, uuxe));
+    let body = add(
+        add(scale(l, e3), scale((1.0 - (w * l).cos()) / w, uxe)),
+        scale((w * l - (w * l).sin()) / w, uuxe),
+    );
     let r0 = h.position(0.0);
     let tip1 = add(r0, to_lab0(body));
     // Route 2: the helix about its axis, r(s) = p0 + (s tau / w) u - rho n(s), rho = kappa / w^2.
@@ -64,7 +67,12 @@ fn check(pitch: f64, turns: f64, c_over_a: f64, kappa_f: f64, tau_f: f64) -> f64
     let err = norm(sub(tip, tip1)) / h.length();
     // The whole rod is the uniform helix: curvature and torsion at mid-length.
     let o = sol.darboux(0.5 * h.length());
-    assert!((o[0]).abs() < 1e-8 * kappa.abs() && (o[1] / kappa - 1.0).abs() < 1e-8 && (o[2] / tau - 1.0).abs() < 1e-8, "{o:?}");
+    assert!(
+        (o[0]).abs() < 1e-8 * kappa.abs()
+            && (o[1] / kappa - 1.0).abs() < 1e-8
+            && (o[2] / tau - 1.0).abs() < 1e-8,
+        "{o:?}"
+    );
     eprintln!(
         "pitch {pitch:e} turns {turns} C/A {c_over_a} (kappa, tau)/(k0, t0) = ({kappa_f}, {tau_f}): tip error {err:.2e} L, \
          tip angle {:.3} rad, dz/L {:.3}, {:?}",

@@ -1,8 +1,8 @@
 //! Convergence in the discretisation, mirror symmetry, objectivity and self-contact.
 
 use flexhelix::rod::nonlinear::{
-    DeadForce, Discretisation, EndLoad, FieldTorque, LineOfAction, LoadSet, Motion, NonlinearError, NonlinearRod,
-    RestShape, RftDrag, Scaling, rotation,
+    DeadForce, Discretisation, EndLoad, FieldTorque, LineOfAction, LoadSet, Motion, NonlinearError,
+    NonlinearRod, RestShape, RftDrag, Scaling, rotation,
 };
 use flexhelix::vec3::{Vec3, add, norm, scale, sub};
 use flexhelix::{Helix, Rft, RftLambda};
@@ -25,7 +25,10 @@ fn convergence_in_the_number_of_panels() {
     let rest = RestShape::helix(h);
     let (loads, speed) = flow_loads(&h);
     let solve = |panels: usize, stages: usize| {
-        let rod = NonlinearRod::new(A, 0.8 * A).unwrap().with_discretisation(Discretisation::fixed(panels, stages)).unwrap();
+        let rod = NonlinearRod::new(A, 0.8 * A)
+            .unwrap()
+            .with_discretisation(Discretisation::fixed(panels, stages))
+            .unwrap();
         let sol = rod.solve(&rest, &loads, speed).unwrap();
         (sol.tip_summary().position, sol.position(0.37 * h.length()), sol.dz() / h.length())
     };
@@ -40,7 +43,9 @@ fn convergence_in_the_number_of_panels() {
             let e = norm(sub(tip, tip_ref)) / h.length();
             let em = norm(sub(mid, mid_ref)) / h.length();
             let order = prev.map(|(p0, e0)| (e0 / e).ln() / (panels as f64 / p0 as f64).ln());
-            eprintln!("stages {stages} panels {panels}: tip error {e:.2e} L, s = 0.37 L error {em:.2e} L, order {order:?}");
+            eprintln!(
+                "stages {stages} panels {panels}: tip error {e:.2e} L, s = 0.37 L error {em:.2e} L, order {order:?}"
+            );
             if e > 1e-13 {
                 if let Some(o) = order {
                     orders.push(o);
@@ -59,14 +64,23 @@ fn mirror(v: Vec3) -> Vec3 {
     [v[0], -v[1], v[2]]
 }
 
-fn mixed_loads(h: &Helix, m: impl Fn(Vec3) -> Vec3, pm: impl Fn(Vec3) -> Vec3, r: impl Fn(Vec3) -> Vec3) -> LoadSet {
+fn mixed_loads(
+    h: &Helix,
+    m: impl Fn(Vec3) -> Vec3,
+    pm: impl Fn(Vec3) -> Vec3,
+    r: impl Fn(Vec3) -> Vec3,
+) -> LoadSet {
     let rft = Rft::slender(1e-3, h, RftLambda::Turn).unwrap();
     let hr = h.radius();
     LoadSet::new()
         .with_local(RftDrag::new(rft, Motion::Flow { velocity: m([0.1, 0.0, 1.0]) }))
         .with_local(RftDrag::new(rft, Motion::Rotation { omega: pm([0.0, 0.0, 2e2]), centre: r([0.0; 3]) }))
         .with_local(DeadForce::new(m([3e-8, 1e-8, -2e-8])))
-        .with_local(FieldTorque { susceptibility_anisotropy: 1e-25, field: m([2e5, -1e5, 3e5]), scaling: Scaling::Linear })
+        .with_local(FieldTorque {
+            susceptibility_anisotropy: 1e-25,
+            field: m([2e5, -1e5, 3e5]),
+            scaling: Scaling::Linear,
+        })
         .with_end(EndLoad {
             force: m([1e-14, -2e-14, 3e-14]),
             line_of_action: LineOfAction::Point(r([0.5 * hr, 0.2 * hr, 8e-6])),
@@ -108,7 +122,8 @@ fn rotating_the_whole_problem_rotates_the_answer() {
     let place = |v: Vec3| add(rotation::rotate(q, v), tr);
     let id = |v: Vec3| v;
     let base = rod.solve(&RestShape::helix(h), &mixed_loads(&h, id, id, id), 1.0).unwrap();
-    let moved = rod.solve(&RestShape::helix(h).placed(rv, tr), &mixed_loads(&h, rot, rot, place), 1.0).unwrap();
+    let moved =
+        rod.solve(&RestShape::helix(h).placed(rv, tr), &mixed_loads(&h, rot, rot, place), 1.0).unwrap();
     let mut worst: f64 = 0.0;
     for s in [0.0, 0.21, 0.5, 0.77, 1.0].map(|f| f * h.length()) {
         worst = worst.max(norm(sub(moved.position(s), place(base.position(s)))) / h.length());
@@ -116,12 +131,20 @@ fn rotating_the_whole_problem_rotates_the_answer() {
         worst = worst.max(norm(sub(moved.force(s), rot(base.force(s)))) / norm(base.force(0.0)));
     }
     let axis_case = |p: &dyn Fn(Vec3) -> Vec3| {
-        LoadSet::new().with_end(EndLoad { force: p([0.0, 0.0, 5e-13]), line_of_action: LineOfAction::Axis, ..Default::default() })
+        LoadSet::new().with_end(EndLoad {
+            force: p([0.0, 0.0, 5e-13]),
+            line_of_action: LineOfAction::Axis,
+            ..Default::default()
+        })
     };
     let b2 = rod.solve(&RestShape::helix(h), &axis_case(&id), 1.0).unwrap();
     let m2 = rod.solve(&RestShape::helix(h).placed(rv, tr), &axis_case(&rot), 1.0).unwrap();
     worst = worst.max(norm(sub(m2.tip_summary().position, place(b2.tip_summary().position))) / h.length());
-    eprintln!("objectivity: worst relative difference {worst:.1e}; dz/L {:.3} and {:.3}", base.dz() / h.length(), b2.dz() / h.length());
+    eprintln!(
+        "objectivity: worst relative difference {worst:.1e}; dz/L {:.3} and {:.3}",
+        base.dz() / h.length(),
+        b2.dz() / h.length()
+    );
     assert!(worst < 1e-10);
     assert!((moved.dz() - base.dz()).abs() < 1e-10 * h.length());
 }
@@ -134,10 +157,18 @@ fn self_contact_is_reported() {
     let rest = RestShape::straight(l, a).unwrap();
     let rod = NonlinearRod::new(A, A).unwrap();
     let couple = |turn: f64| {
-        LoadSet::new().with_end(EndLoad { couple: [0.0, turn * 2.0 * std::f64::consts::PI * A / l, 0.0], ..Default::default() })
+        LoadSet::new().with_end(EndLoad {
+            couple: [0.0, turn * 2.0 * std::f64::consts::PI * A / l, 0.0],
+            ..Default::default()
+        })
     };
     let open = rod.solve(&rest, &couple(0.9), 1.0).unwrap();
-    assert!((open.tip_summary().rotation_angle - (2.0 * std::f64::consts::PI * 0.9 - 2.0 * std::f64::consts::PI).abs()).abs() < 1e-9);
+    assert!(
+        (open.tip_summary().rotation_angle
+            - (2.0 * std::f64::consts::PI * 0.9 - 2.0 * std::f64::consts::PI).abs())
+        .abs()
+            < 1e-9
+    );
     match rod.solve(&rest, &couple(1.0), 1.0) {
         Err(NonlinearError::SelfContact { s1, s2, distance, diameter }) => {
             eprintln!("contact between s = {s1:e} and {s2:e} m at {distance:e} m < {diameter:e} m");

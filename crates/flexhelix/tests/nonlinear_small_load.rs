@@ -6,8 +6,8 @@ use flexhelix::field::field_torque;
 use flexhelix::loads::{Basis, Distributed, EndLoad as LinEnd, LineOfAction as LinLoa, Loading};
 use flexhelix::rft::uniform_force;
 use flexhelix::rod::nonlinear::{
-    CubicSpline, DeadForce, Discretisation, EndLoad, FieldTorque, LineOfAction, LoadSet, Motion, NonlinearRod, NonlocalLoad,
-    RestShape, RftDrag, SbtDrag,
+    CubicSpline, DeadForce, Discretisation, EndLoad, FieldTorque, LineOfAction, LoadSet, Motion,
+    NonlinearRod, NonlocalLoad, RestShape, RftDrag, SbtDrag,
 };
 use flexhelix::sbt::{Collocation, CurveDiscretisation, SbtProblem, SbtSolver, Shape};
 use flexhelix::vec3::Vec3;
@@ -139,7 +139,8 @@ fn nonlinear_over_linear_extension_tends_to_one_linearly() {
         let rod = NonlinearRod::new(A, C).unwrap();
         // The slender-body density has end effects over a few segments: a finer mesh
         // integrates its spline to 2e-5 (1.5e-4 at the default mesh; docs/nonlinear.md).
-        let fine = rod.with_discretisation(Discretisation { max_turning: 0.25, ..Default::default() }).unwrap();
+        let fine =
+            rod.with_discretisation(Discretisation { max_turning: 0.25, ..Default::default() }).unwrap();
         let linear = LinearRod::new(A, C).unwrap();
         for case in cases(&h) {
             let unit = linear.solve(&h, &case.linear).unwrap();
@@ -154,7 +155,11 @@ fn nonlinear_over_linear_extension_tends_to_one_linearly() {
             };
             let half = lam * 0.5f64.powf(1.0 / case.exponent as f64);
             let (r1, r2) = (ratio(lam) - 1.0, ratio(half) - 1.0);
-            eprintln!("{:>34} pitch {pitch:+.1e}: ratio - 1 = {r1:+.4e} (load), {r2:+.4e} (half load), quotient {:.4}", case.name, r1 / r2);
+            eprintln!(
+                "{:>34} pitch {pitch:+.1e}: ratio - 1 = {r1:+.4e} (load), {r2:+.4e} (half load), quotient {:.4}",
+                case.name,
+                r1 / r2
+            );
             assert!(r1.abs() < 0.05, "{}: ratio {}", case.name, 1.0 + r1);
             if r1.abs() > 1e-6 {
                 assert!((r1 / r2 - 2.0).abs() < 0.1, "{}: {r1} vs {r2} not linear in the load", case.name);

@@ -120,7 +120,10 @@ impl Mesh {
     }
     /// Internal arc lengths of all stage nodes, panel by panel.
     pub fn nodes(&self) -> Vec<f64> {
-        (0..self.panels).flat_map(|k| (0..self.stages()).map(move |i| (k, i))).map(|(k, i)| self.stage_s(k, i)).collect()
+        (0..self.panels)
+            .flat_map(|k| (0..self.stages()).map(move |i| (k, i)))
+            .map(|(k, i)| self.stage_s(k, i))
+            .collect()
     }
     /// Number of unknowns of the condensed system.
     pub fn condensed_len(&self) -> usize {
@@ -190,7 +193,6 @@ impl State {
         let stages = to.nodes().into_iter().map(|s| self.interpolate(from, s)).collect();
         State { joints, stages, lambda: self.lambda }
     }
-
 }
 
 /// One panel's condensed linearisation.
@@ -405,7 +407,13 @@ impl Linearisation {
 }
 
 /// Linearises panel k.
-fn panel(model: &Model, mesh: &Mesh, state: &State, k: usize, extra: &Extra<'_>) -> Result<PanelLin, NonlinearError> {
+fn panel(
+    model: &Model,
+    mesh: &Mesh,
+    state: &State,
+    k: usize,
+    extra: &Extra<'_>,
+) -> Result<PanelLin, NonlinearError> {
     let s = mesh.stages();
     let h = mesh.h;
     let tab = &mesh.tab;
@@ -425,7 +433,10 @@ fn panel(model: &Model, mesh: &Mesh, state: &State, k: usize, extra: &Extra<'_>)
             rhs.jac = model.rhs(idx, mesh.stage_s(k, i), y, 0.0, None, &[], true).jac;
         }
         if rhs.f.iter().any(|v| !v.is_finite()) {
-            return Err(NonlinearError::NotFinite { what: "right-hand side", s: mesh.stage_s(k, i) * model.units.len });
+            return Err(NonlinearError::NotFinite {
+                what: "right-hand side",
+                s: mesh.stage_s(k, i) * model.units.len,
+            });
         }
         // Local rate nu.
         let om = norm(model.omega(y));

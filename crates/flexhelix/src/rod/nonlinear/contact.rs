@@ -14,7 +14,9 @@ pub fn check(sol: &NonlinearSolution) -> Result<(), NonlinearError> {
     let s: Vec<f64> = (0..=n).map(|k| l * k as f64 / n as f64).collect();
     let p: Vec<Vec3> = s.iter().map(|&si| sol.position_interpolated(si)).collect();
     match closest_violation(&s, &p, a) {
-        Some((i, j, d)) => Err(NonlinearError::SelfContact { s1: s[i], s2: s[j], distance: d, diameter: 2.0 * a }),
+        Some((i, j, d)) => {
+            Err(NonlinearError::SelfContact { s1: s[i], s2: s[j], distance: d, diameter: 2.0 * a })
+        }
         None => Ok(()),
     }
 }
@@ -25,7 +27,7 @@ pub(crate) fn closest_violation(s: &[f64], p: &[Vec3], a: f64) -> Option<(usize,
     let cell = 2.0 * a;
     let key = |x: Vec3| -> [i64; 3] { x.map(|c| (c / cell).floor() as i64) };
     let mut order: Vec<(usize, [i64; 3])> = p.iter().enumerate().map(|(i, x)| (i, key(*x))).collect();
-    order.sort_by(|u, v| u.1.cmp(&v.1));
+    order.sort_by_key(|u| u.1);
     let keys: Vec<[i64; 3]> = order.iter().map(|o| o.1).collect();
     let mut best: Option<(usize, usize, f64)> = None;
     for (i, x) in p.iter().enumerate() {

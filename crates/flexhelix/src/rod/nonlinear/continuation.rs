@@ -138,7 +138,15 @@ impl Run<'_> {
         let pred = Correction { a: base.tx.iter().map(|v| v * ds).collect(), b: vec![0.0; base.tx.len()] };
         base_lin.apply(self.mesh, &mut trial, &pred, ds * base.tl);
         let x0 = flatten(&base.state);
-        let arc = Arclength { tx: &base.tx, tl: base.tl, x0: &x0, l0: base.state.lambda, ds, wx: self.wx, wl: self.wl };
+        let arc = Arclength {
+            tx: &base.tx,
+            tl: base.tl,
+            x0: &x0,
+            l0: base.state.lambda,
+            ds,
+            wx: self.wx,
+            wl: self.wl,
+        };
         match self.rod.newton(self.setup, self.mesh, &mut trial, Some(&arc), &[]) {
             Ok(c) => {
                 self.iterations += c.iterations;
@@ -169,7 +177,11 @@ impl NonlinearRod {
         options: ContinuationOptions,
     ) -> Result<Branch, NonlinearError> {
         if !(to.is_finite() && to != 0.0) {
-            return Err(NonlinearError::BadInput { name: "continuation target", value: to, reason: "must be finite and nonzero" });
+            return Err(NonlinearError::BadInput {
+                name: "continuation target",
+                value: to,
+                reason: "must be finite and nonzero",
+            });
         }
         if options.steps == 0 || options.max_points < options.steps {
             return Err(NonlinearError::BadInput {
@@ -181,11 +193,23 @@ impl NonlinearRod {
         let setup = self.setup(rest, loads);
         let mesh = self.initial_mesh(&setup)?;
         let mut state = State::rest(&setup.model, &mesh);
-        let conv0 = self
-            .newton(&setup, &mesh, &mut state, None, &[])
-            .map_err(|f| NonlinearError::NoConvergence { target: to, reached: 0.0, step: 0.0, residual: f.residual, iterations: f.iterations })?;
+        let conv0 =
+            self.newton(&setup, &mesh, &mut state, None, &[]).map_err(|f| NonlinearError::NoConvergence {
+                target: to,
+                reached: 0.0,
+                step: 0.0,
+                residual: f.residual,
+                iterations: f.iterations,
+            })?;
         let dir = to.signum();
-        let mut run = Run { rod: self, setup: &setup, mesh: &mesh, wx: 1.0 / (mesh.panels + 1) as f64, wl: 1.0 / (to * to), iterations: conv0.iterations };
+        let mut run = Run {
+            rod: self,
+            setup: &setup,
+            mesh: &mesh,
+            wx: 1.0 / (mesh.panels + 1) as f64,
+            wl: 1.0 / (to * to),
+            iterations: conv0.iterations,
+        };
         let (tx, tl) = run.tangent(&conv0.lin, None, dir);
         let (count, _) = conv0.lin.shooting_count()?;
         let mut cur = Point { state, tx, tl, count };
@@ -227,7 +251,10 @@ impl NonlinearRod {
                     (CriticalKind::Fold, self.locate_fold(&mut run, &cur, &cur_lin, ds, &next, &options))
                 } else {
                     let m = crossed;
-                    (CriticalKind::Bifurcation { multiplicity: m }, self.locate_bifurcation(&mut run, &cur, &cur_lin, ds, &next, &options))
+                    (
+                        CriticalKind::Bifurcation { multiplicity: m },
+                        self.locate_bifurcation(&mut run, &cur, &cur_lin, ds, &next, &options),
+                    )
                 };
                 let p = match &lam_state {
                     Some(s) => s.clone(),
@@ -251,12 +278,14 @@ impl NonlinearRod {
                 let (lo, hi) = (cur.state.lambda, next.state.lambda);
                 let f = (to - lo) / (hi - lo);
                 let mut end = cur.state.clone();
-                for (e, (a, b)) in end.joints.iter_mut().zip(cur.state.joints.iter().zip(&next.state.joints)) {
+                for (e, (a, b)) in end.joints.iter_mut().zip(cur.state.joints.iter().zip(&next.state.joints))
+                {
                     for c in 0..e.len() {
                         e[c] = a[c] + f * (b[c] - a[c]);
                     }
                 }
-                for (e, (a, b)) in end.stages.iter_mut().zip(cur.state.stages.iter().zip(&next.state.stages)) {
+                for (e, (a, b)) in end.stages.iter_mut().zip(cur.state.stages.iter().zip(&next.state.stages))
+                {
                     for c in 0..e.len() {
                         e[c] = a[c] + f * (b[c] - a[c]);
                     }
@@ -265,7 +294,14 @@ impl NonlinearRod {
                 match self.newton(&setup, &mesh, &mut end, None, &[]) {
                     Ok(c) => {
                         run.iterations += c.iterations;
-                        points.push(self.branch_point(&setup, &mesh, &end, linear_dz(to), index, c.iterations));
+                        points.push(self.branch_point(
+                            &setup,
+                            &mesh,
+                            &end,
+                            linear_dz(to),
+                            index,
+                            c.iterations,
+                        ));
                         cur.state = end;
                         cur_lin = c.lin;
                         cur_knl = c.k_nonlocal;
@@ -274,7 +310,14 @@ impl NonlinearRod {
                     }
                     Err(_) => {
                         // Keep the overshooting point instead; the branch is still right.
-                        points.push(self.branch_point(&setup, &mesh, &next.state, linear_dz(next.state.lambda), index, its));
+                        points.push(self.branch_point(
+                            &setup,
+                            &mesh,
+                            &next.state,
+                            linear_dz(next.state.lambda),
+                            index,
+                            its,
+                        ));
                         cur = next;
                         cur_lin = conv.lin;
                         cur_knl = conv.k_nonlocal;
@@ -283,7 +326,14 @@ impl NonlinearRod {
                     }
                 }
             }
-            points.push(self.branch_point(&setup, &mesh, &next.state, linear_dz(next.state.lambda), index, its));
+            points.push(self.branch_point(
+                &setup,
+                &mesh,
+                &next.state,
+                linear_dz(next.state.lambda),
+                index,
+                its,
+            ));
             // Turned back through zero load: the target is beyond a fold.
             let back = next.state.lambda * dir < 0.0;
             cur = next;
@@ -301,10 +351,18 @@ impl NonlinearRod {
             };
         }
         if !reached && points.len() >= options.max_points {
-            return Err(NonlinearError::ContinuationFailed { target: to, reached: cur.state.lambda, points: points.len(), step: ds });
+            return Err(NonlinearError::ContinuationFailed {
+                target: to,
+                reached: cur.state.lambda,
+                points: points.len(),
+                step: ds,
+            });
         }
         if max_turning > 1.25 * self.discretisation().max_turning {
-            warnings.push(NonlinearWarning::CoarseDiscretisation { turning: max_turning, max_turning: self.discretisation().max_turning });
+            warnings.push(NonlinearWarning::CoarseDiscretisation {
+                turning: max_turning,
+                max_turning: self.discretisation().max_turning,
+            });
         }
         let stats = SolverStats {
             newton_iterations: run.iterations,
@@ -315,7 +373,8 @@ impl NonlinearRod {
             turning: cur_lin.turning,
             remeshes: 0,
         };
-        let last = NonlinearSolution::new(self, setup.clone(), mesh.clone(), cur.state, cur_knl, stats, Vec::new());
+        let last =
+            NonlinearSolution::new(self, setup.clone(), mesh.clone(), cur.state, cur_knl, stats, Vec::new());
         let e = &loads.end;
         let conservative =
             loads.is_conservative() && e.couple == [0.0; 3] && matches!(e.line_of_action, LineOfAction::Tip);
@@ -332,7 +391,11 @@ impl NonlinearRod {
     }
 
     /// (scaling, dz of the linear theory at lambda = 1) when every load scales alike.
-    fn linear_unit_dz(&self, rest: &RestShape, loads: &LoadSet) -> Result<Option<(Scaling, f64)>, NonlinearError> {
+    fn linear_unit_dz(
+        &self,
+        rest: &RestShape,
+        loads: &LoadSet,
+    ) -> Result<Option<(Scaling, f64)>, NonlinearError> {
         // Loads do not expose their scaling: probe it from two load values.
         let d1 = dot(rest.axis(), self.linear_tip_displacement(rest, loads, 1.0)?);
         let d2 = dot(rest.axis(), self.linear_tip_displacement(rest, loads, 2.0)?);
@@ -346,7 +409,15 @@ impl NonlinearRod {
         Ok(Some((scaling, d1)))
     }
 
-    fn branch_point(&self, setup: &Setup, mesh: &Mesh, state: &State, linear_dz: Option<f64>, index: usize, its: usize) -> BranchPoint {
+    fn branch_point(
+        &self,
+        setup: &Setup,
+        mesh: &Mesh,
+        state: &State,
+        linear_dz: Option<f64>,
+        index: usize,
+        its: usize,
+    ) -> BranchPoint {
         let m = &setup.model;
         let p = mesh.panels;
         let y = state.joints[p];
@@ -367,7 +438,15 @@ impl NonlinearRod {
     }
 
     /// Regula falsi (Illinois) on the tangent's lambda component over the bracketing step.
-    fn locate_fold(&self, run: &mut Run<'_>, base: &Point, base_lin: &Linearisation, ds: f64, next: &Point, o: &ContinuationOptions) -> Option<State> {
+    fn locate_fold(
+        &self,
+        run: &mut Run<'_>,
+        base: &Point,
+        base_lin: &Linearisation,
+        ds: f64,
+        next: &Point,
+        o: &ContinuationOptions,
+    ) -> Option<State> {
         if !o.locate {
             return None;
         }
@@ -405,7 +484,15 @@ impl NonlinearRod {
     }
 
     /// Bisection on the eigenvalue count over the bracketing step.
-    fn locate_bifurcation(&self, run: &mut Run<'_>, base: &Point, base_lin: &Linearisation, ds: f64, next: &Point, o: &ContinuationOptions) -> Option<State> {
+    fn locate_bifurcation(
+        &self,
+        run: &mut Run<'_>,
+        base: &Point,
+        base_lin: &Linearisation,
+        ds: f64,
+        next: &Point,
+        o: &ContinuationOptions,
+    ) -> Option<State> {
         if !o.locate {
             return None;
         }

@@ -35,7 +35,7 @@ mod tests {
     fn known_values_and_series() {
         assert!((complete_first_kind(0.0) - PI / 2.0).abs() < 1e-16);
         // K(1/sqrt 2) = Gamma(1/4)^2 / (4 sqrt(pi)).
-        let gamma_quarter = 3.625_609_908_221_908_3_f64;
+        let gamma_quarter = 3.625_609_908_221_908_f64;
         let exact = gamma_quarter * gamma_quarter / (4.0 * PI.sqrt());
         assert!((complete_first_kind(0.5f64.sqrt()) - exact).abs() < 1e-15 * exact);
         // Against the series K = pi/2 Sum [(2n)! / (2^2n n!^2)]^2 k^2n for small k.

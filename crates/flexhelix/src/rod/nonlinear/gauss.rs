@@ -35,9 +35,11 @@ impl Tableau {
 pub fn basis(nodes: &[f64], t: f64) -> Vec<f64> {
     (0..nodes.len())
         .map(|j| {
-            nodes.iter().enumerate().filter(|(m, _)| *m != j).fold(1.0, |p, (_, &cm)| {
-                p * (t - cm) / (nodes[j] - cm)
-            })
+            nodes
+                .iter()
+                .enumerate()
+                .filter(|(m, _)| *m != j)
+                .fold(1.0, |p, (_, &cm)| p * (t - cm) / (nodes[j] - cm))
         })
         .collect()
 }

@@ -79,7 +79,12 @@ pub struct NonlocalLoad {
 }
 
 /// K per unit load parameter at every stage node, internal units.
-pub(crate) fn evaluate(nl: &NonlocalLoad, model: &Model, mesh: &Mesh, state: &State) -> Result<Vec<Vec3>, NonlinearError> {
+pub(crate) fn evaluate(
+    nl: &NonlocalLoad,
+    model: &Model,
+    mesh: &Mesh,
+    state: &State,
+) -> Result<Vec<Vec3>, NonlinearError> {
     let view = ShapeView { model, mesh, state };
     let motion = nl.motion;
     let k = nl.hydro.force_density(&view, &|_, r| motion.velocity(r))?;
@@ -131,7 +136,9 @@ impl SbtDrag {
             super::rest::RestCurve::Helix(h) => {
                 crate::sbt::Shape::Helix { helix: *h, discretisation: CurveDiscretisation::Tangent }
             }
-            super::rest::RestCurve::Straight { length, .. } => crate::sbt::Shape::Straight { length: *length },
+            super::rest::RestCurve::Straight { length, .. } => {
+                crate::sbt::Shape::Straight { length: *length }
+            }
         };
         let mut builder = SbtProblem::builder(shape, a, viscosity).collocation(collocation);
         if let Some(n) = segments {
@@ -156,7 +163,12 @@ impl SbtDrag {
     /// Resistance coefficients fitted (least squares over the segments) to the SBT force of
     /// the undeformed shape in `motion`: a better Jacobian stand-in than the slender-body RFT
     /// values for close coils.
-    pub fn fitted_surrogate(rest: &RestShape, viscosity: f64, segments: usize, motion: Motion) -> Result<Rft, NonlinearError> {
+    pub fn fitted_surrogate(
+        rest: &RestShape,
+        viscosity: f64,
+        segments: usize,
+        motion: Motion,
+    ) -> Result<Rft, NonlinearError> {
         let a = rest.filament_radius();
         let c = rest_centreline(rest, segments);
         let p = SbtProblem::builder_from_centreline(c, a, viscosity).build()?;
@@ -186,8 +198,9 @@ impl SbtDrag {
             let zp = (b1 + 0.5 * b2) / (a11 + a12 + 0.25 * a22).max(f64::MIN_POSITIVE);
             (zp, 0.5 * zp)
         };
-        Ok(Rft::new(zp.max(1e-3 * zl.abs()).abs(), zl.abs().max(1e-3 * zp.abs()))
-            .map_err(|_| NonlinearError::BadInput { name: "fitted zeta_perp", value: zp, reason: "not positive" })?)
+        Rft::new(zp.max(1e-3 * zl.abs()).abs(), zl.abs().max(1e-3 * zp.abs())).map_err(|_| {
+            NonlinearError::BadInput { name: "fitted zeta_perp", value: zp, reason: "not positive" }
+        })
     }
 
     /// Solves Q K = v on `c`.
@@ -207,7 +220,14 @@ impl SbtDrag {
 /// Tangent segments through the rest shape (placed).
 fn rest_centreline(rest: &RestShape, n: usize) -> Centreline {
     let r = *rest;
-    Centreline::from_curve(rest.length(), n, CurveDiscretisation::Tangent, false, move |s| r.position(s), move |s| r.frame(s))
+    Centreline::from_curve(
+        rest.length(),
+        n,
+        CurveDiscretisation::Tangent,
+        false,
+        move |s| r.position(s),
+        move |s| r.frame(s),
+    )
 }
 
 impl NonlocalHydro for SbtDrag {
@@ -308,7 +328,9 @@ impl CubicSpline {
         }
         let (a, b) = ((x[i + 1] - s) / h, (s - x[i]) / h);
         for c in 0..3 {
-            out[c] = a * v[i][c] + b * v[i + 1][c] + ((a * a * a - a) * m[i][c] + (b * b * b - b) * m[i + 1][c]) * h * h / 6.0;
+            out[c] = a * v[i][c]
+                + b * v[i + 1][c]
+                + ((a * a * a - a) * m[i][c] + (b * b * b - b) * m[i + 1][c]) * h * h / 6.0;
         }
         out
     }
@@ -405,7 +427,7 @@ fn gmres(p: &SbtProblem, pre: &SbtSolver, v: &[Vec3]) -> Result<Option<Vec<Vec3>
     }
     let ax = matvec(&x);
     let res = b.iter().zip(&ax).map(|(b, a)| (b - a) * (b - a)).sum::<f64>().sqrt();
-    if !(res <= 1e-10 * bnorm) {
+    if res.is_nan() || res > 1e-10 * bnorm {
         return Ok(None);
     }
     Ok(Some(x.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()))

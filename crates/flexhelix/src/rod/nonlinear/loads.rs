@@ -394,7 +394,8 @@ mod tests {
         // p = (0, 0, z_tip): M = (p - r) x F.
         let expect = scale(2.0, cross(sub([0.0, 0.0, tip[2]], tip), f));
         assert!(norm(sub(v.moment, expect)) < 1e-30);
-        let pt = EndLoad { force: f, line_of_action: LineOfAction::Point([1e-6, 0.0, 0.0]), ..Default::default() };
+        let pt =
+            EndLoad { force: f, line_of_action: LineOfAction::Point([1e-6, 0.0, 0.0]), ..Default::default() };
         let w = pt.value(&rest, 1.0, tip);
         assert!(norm(sub(w.moment, cross(sub([1e-6, 0.0, 0.0], tip), f))) < 1e-30);
         let tipl = EndLoad { couple: [0.0, 0.0, 1e-19], ..EndLoad::tip_force(f) };

@@ -57,7 +57,9 @@ pub enum NonlinearError {
     BadDiscretisation { name: &'static str, value: f64, allowed: &'static str },
     #[error("{name} = {value:e}: {reason}")]
     BadInput { name: &'static str, value: f64, reason: &'static str },
-    #[error("the Newton Jacobian is singular at load parameter {lambda:e} (exactly at a fold or bifurcation)")]
+    #[error(
+        "the Newton Jacobian is singular at load parameter {lambda:e} (exactly at a fold or bifurcation)"
+    )]
     SingularJacobian { lambda: f64 },
     #[error("{what} is not finite at s = {s:e} m: the iterate diverged")]
     NotFinite { what: &'static str, s: f64 },

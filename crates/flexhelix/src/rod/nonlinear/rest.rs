@@ -12,7 +12,10 @@ use crate::vec3::{Vec3, add};
 pub enum RestCurve {
     Helix(Helix),
     /// Straight rod of `length` along +z from the origin, filament radius a.
-    Straight { length: f64, filament_radius: f64 },
+    Straight {
+        length: f64,
+        filament_radius: f64,
+    },
 }
 
 /// The rest shape and its placement in the lab.

@@ -42,7 +42,11 @@ pub fn rotate(q: Quat, u: Vec3) -> Vec3 {
     let k = w * w - dot(v, v);
     let vu = 2.0 * dot(v, u);
     let c = cross(v, u);
-    [k * u[0] + vu * v[0] + 2.0 * w * c[0], k * u[1] + vu * v[1] + 2.0 * w * c[1], k * u[2] + vu * v[2] + 2.0 * w * c[2]]
+    [
+        k * u[0] + vu * v[0] + 2.0 * w * c[0],
+        k * u[1] + vu * v[1] + 2.0 * w * c[1],
+        k * u[2] + vu * v[2] + 2.0 * w * c[2],
+    ]
 }
 
 /// R(q)^T u.

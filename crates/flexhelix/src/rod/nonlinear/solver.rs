@@ -207,7 +207,8 @@ impl NonlinearRod {
                 },
                 None => None,
             };
-            let extra = Extra { k_nonlocal: knl.as_deref(), loads: extra_loads, jacobian_at_zero_load: false };
+            let extra =
+                Extra { k_nonlocal: knl.as_deref(), loads: extra_loads, jacobian_at_zero_load: false };
             let lin = match Linearisation::new(&setup.model, mesh, state, &extra) {
                 Ok(l) => l,
                 Err(e) => return fail(f64::NAN, it, Some(e)),
@@ -243,9 +244,18 @@ impl NonlinearRod {
     /// steps double after easy Newton solves and shrink by 4 after failures. Refines the mesh
     /// when the deformed rod turns faster than the discretisation allows, and checks
     /// self-contact.
-    pub fn solve(&self, rest: &RestShape, loads: &LoadSet, lambda: f64) -> Result<NonlinearSolution, NonlinearError> {
+    pub fn solve(
+        &self,
+        rest: &RestShape,
+        loads: &LoadSet,
+        lambda: f64,
+    ) -> Result<NonlinearSolution, NonlinearError> {
         if !lambda.is_finite() {
-            return Err(NonlinearError::BadInput { name: "load parameter", value: lambda, reason: "must be finite" });
+            return Err(NonlinearError::BadInput {
+                name: "load parameter",
+                value: lambda,
+                reason: "must be finite",
+            });
         }
         let setup = self.setup(rest, loads);
         let mesh = self.initial_mesh(&setup)?;
@@ -263,7 +273,11 @@ impl NonlinearRod {
         lambda: f64,
     ) -> Result<NonlinearSolution, NonlinearError> {
         if !lambda.is_finite() {
-            return Err(NonlinearError::BadInput { name: "load parameter", value: lambda, reason: "must be finite" });
+            return Err(NonlinearError::BadInput {
+                name: "load parameter",
+                value: lambda,
+                reason: "must be finite",
+            });
         }
         let setup = self.setup(&from.model.rest, loads);
         let mesh = from.mesh.clone();
@@ -392,10 +406,10 @@ impl NonlinearRod {
 }
 
 fn no_convergence(f: NewtonFailure, target: f64, reached: f64, step: f64) -> NonlinearError {
-    if let Some(e) = f.error {
-        if matches!(e, NonlinearError::SelfContact { .. } | NonlinearError::Sbt(_)) {
-            return e;
-        }
+    if let Some(e) = f.error
+        && matches!(e, NonlinearError::SelfContact { .. } | NonlinearError::Sbt(_))
+    {
+        return e;
     }
     NonlinearError::NoConvergence { target, reached, step, residual: f.residual, iterations: f.iterations }
 }
@@ -404,7 +418,7 @@ fn no_convergence(f: NewtonFailure, target: f64, reached: f64, step: f64) -> Non
 fn group_sizes(state: &State, corr: &Correction, dl: f64) -> ([f64; 4], [f64; 4]) {
     const GROUPS: [std::ops::Range<usize>; 4] = [0..3, 3..7, 7..10, 10..13];
     let mut step = [0.0f64; 4];
-    let mut size = [1.0, 1.0, 0.0, 0.0];
+    let mut size = [1.0f64, 1.0, 0.0, 0.0];
     for (k, y) in state.joints.iter().enumerate() {
         for (g, range) in GROUPS.iter().enumerate() {
             for c in range.clone() {

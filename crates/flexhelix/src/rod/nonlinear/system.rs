@@ -291,7 +291,11 @@ mod tests {
             for i in 0..NY {
                 let fd = (fp[i] - fm[i]) / (2.0 * hh);
                 let scale = 1.0 + base.jac[i][c].abs();
-                assert!((fd - base.jac[i][c]).abs() < 1e-6 * scale, "J[{i}][{c}] = {} vs {fd}", base.jac[i][c]);
+                assert!(
+                    (fd - base.jac[i][c]).abs() < 1e-6 * scale,
+                    "J[{i}][{c}] = {} vs {fd}",
+                    base.jac[i][c]
+                );
             }
         }
         let fp = model.rhs(3, 0.7, &y, 1.4 + 1e-6, None, &[], false).f;

@@ -24,7 +24,10 @@ fn small_end_force_matches_the_linear_rod() {
     let loads = LoadSet::new().with_end(EndLoad::tip_force(f));
     let lin = crate::rod::LinearRod::new(a, c)
         .unwrap()
-        .solve(&h, &Loading::new().with_end_load(LinEnd { force: f, line_of_action: LinLoa::Tip, moment: [0.0; 3] }))
+        .solve(
+            &h,
+            &Loading::new().with_end_load(LinEnd { force: f, line_of_action: LinLoa::Tip, moment: [0.0; 3] }),
+        )
         .unwrap();
     let sol = rod.solve(&rest, &loads, 1.0).unwrap();
     let own = rod.linear_tip_displacement(&rest, &loads, 1.0).unwrap();
