@@ -41,13 +41,14 @@ fn benches(c: &mut Criterion) {
     c.bench_function("nonlinear/close_coil_rft_axial_flow_solve", |b| {
         b.iter(|| black_box(rod.solve(&rest, black_box(&loads), speed).unwrap().dz()))
     });
-    let opts = ContinuationOptions { steps: 100, ..Default::default() };
+    let opts = ContinuationOptions { steps: 100, max_step_growth: 1.0, ..Default::default() };
     let br = rod.continuation(&rest, &loads, speed, opts).unwrap();
     eprintln!("continuation: {} points, {} Newton iterations", br.points.len(), br.newton_iterations);
     c.bench_function("nonlinear/close_coil_rft_axial_flow_continuation_100", |b| {
         b.iter(|| black_box(rod.continuation(&rest, black_box(&loads), speed, opts).unwrap().points.len()))
     });
-    let sbt = Arc::new(SbtDrag::new(&rest, ETA, None, Collocation::Point, rft).unwrap());
+    // N = 300 segments (h = 14.6 a): the automatic N = 1094 takes minutes per solve (docs/nonlinear.md).
+    let sbt = Arc::new(SbtDrag::new(&rest, ETA, Some(300), Collocation::Point, rft).unwrap());
     let sbt_loads = LoadSet::new()
         .with_nonlocal(NonlocalLoad { hydro: sbt, motion: Motion::Flow { velocity: [0.0, 0.0, 1.0] } });
     let sol = rod.solve(&rest, &sbt_loads, speed).unwrap();

@@ -39,11 +39,19 @@ pub struct ContinuationOptions {
     pub locate: bool,
     /// Relative load tolerance of the located critical points.
     pub locate_tolerance: f64,
+    /// Largest arclength step as a multiple of the first (1: about `steps` equal steps).
+    pub max_step_growth: f64,
 }
 
 impl Default for ContinuationOptions {
     fn default() -> Self {
-        ContinuationOptions { steps: 100, max_points: 2000, locate: true, locate_tolerance: 1e-8 }
+        ContinuationOptions {
+            steps: 100,
+            max_points: 2000,
+            locate: true,
+            locate_tolerance: 1e-8,
+            max_step_growth: 10.0,
+        }
     }
 }
 
@@ -218,7 +226,7 @@ impl NonlinearRod {
         let linear_unit = self.linear_unit_dz(rest, loads)?;
         let linear_dz = |lam: f64| linear_unit.map(|(scaling, dz1)| scaling.factor(lam).0 * dz1);
         let ds0 = (to / tl).abs() / options.steps as f64;
-        let (ds_max, ds_min) = (10.0 * ds0, 1e-7 * ds0);
+        let (ds_max, ds_min) = (options.max_step_growth.max(1.0) * ds0, 1e-7 * ds0);
         let mut ds = ds0;
         let mut index = 0usize;
         let mut points = vec![self.branch_point(&setup, &mesh, &cur.state, linear_dz(0.0), 0, 0)];
