@@ -26,4 +26,5 @@ pub use hydro::Model;
 pub use hydro::rft::{Rft, RftLambda};
 pub use loads::{Basis, Distributed, EndLoad, LineOfAction, LoadError, Loading, Profile};
 pub use problem::{Extension, LoadCase, Problem, ProblemError, Solution, Warning};
+pub use rod::nonlinear::{LoadSet, NonlinearError, NonlinearRod, NonlinearSolution, RestShape};
 pub use rod::{Deformation, LinearRod, RodError, RodSolution, RodState};

@@ -5,6 +5,7 @@
 //! layer, the totals and the profile read only that.
 
 pub mod linear;
+pub mod nonlinear;
 
 pub use linear::{LinearRod, RodSolution};
 
