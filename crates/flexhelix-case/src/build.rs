@@ -4,7 +4,7 @@ use crate::case::{Case, Filament, HelixExtent, Load};
 use flexhelix::geometry::{CurveDiscretisation, GeometryError, Helix, Shape};
 use flexhelix::hydro::sbt::{H_MIN_OVER_A, SbtError};
 use flexhelix::hydro::{Model, ModelKind};
-use flexhelix::{LinearRod, LoadCase, Problem, ProblemError};
+use flexhelix::{LinearRod, LoadCase, NonlinearProblem, NonlinearRod, Problem, ProblemError, RestShape};
 
 /// The case's helix (an error naming the shape for other shapes).
 ///
@@ -36,7 +36,8 @@ pub fn helix(case: &Case) -> Result<Helix, String> {
             e => format!("[filament] {e}"),
         }),
         other => Err(format!(
-            "filament.shape = \"{}\": the rod solver handles helices only; use `flexhelix resistance` for other shapes",
+            "filament.shape = \"{}\": the linear rod solver handles helices only (straight rods go through the \
+             nonlinear rod's linearisation); use `flexhelix resistance` for other shapes",
             other.shape_name()
         )),
     }
@@ -57,7 +58,22 @@ pub fn model(case: &Case) -> Model {
     }
 }
 
-/// The library problem of a case.
+/// The library load case of a case.
+pub fn load_case(case: &Case) -> LoadCase {
+    match case.load {
+        Load::AxialFlow { speed } => LoadCase::AxialFlow { speed },
+        Load::Rotation { angular_velocity } => LoadCase::Rotation { angular_velocity },
+        Load::Weight { force_per_length, direction } => LoadCase::Weight { force_per_length, direction },
+        Load::Field { field, susceptibility_anisotropy, direction, .. } => {
+            LoadCase::Field { field, susceptibility_anisotropy, direction }
+        }
+        Load::EndForce { force, line_of_action, direction, moment } => {
+            LoadCase::EndForce { force, line_of_action, direction, moment }
+        }
+    }
+}
+
+/// The library problem of a case (the linear theory on a helix).
 ///
 /// # Errors
 /// The helix's and the rod's parameter errors, naming the keys.
@@ -65,22 +81,44 @@ pub fn problem(case: &Case) -> Result<Problem, String> {
     let helix = helix(case)?;
     let rod = LinearRod::new(case.elasticity.bending_stiffness, case.elasticity.twist_stiffness)
         .map_err(|e| format!("[elasticity] {e}"))?;
-    let load = match case.load {
-        Load::AxialFlow { speed } => LoadCase::AxialFlow { speed },
-        Load::Rotation { angular_velocity } => LoadCase::Rotation { angular_velocity },
-        Load::Weight { force_per_length, direction } => LoadCase::Weight { force_per_length, direction },
-        Load::Field { field, susceptibility_anisotropy, direction, .. } => {
-            LoadCase::Field { field, susceptibility_anisotropy, direction }
-        }
-        Load::EndForce { force, line_of_action, direction } => {
-            LoadCase::EndForce { force, line_of_action, direction }
-        }
-    };
     Ok(Problem {
         helix,
         rod,
         viscosity: case.viscosity,
-        load,
+        load: load_case(case),
+        model: model(case),
+        rft_lambda: case.hydrodynamics.rft_lambda,
+    })
+}
+
+/// The geometrically exact rod's problem of a case: a helix or a straight rod (used for
+/// `theory = "nonlinear"`, and for the straight rod's linear theory).
+///
+/// # Errors
+/// The shape's and the rod's parameter errors, naming the keys.
+pub fn nonlinear(case: &Case) -> Result<NonlinearProblem, String> {
+    let rest = match &case.filament {
+        Filament::Straight { length, filament_radius } => RestShape::straight(*length, *filament_radius)
+            .map_err(|e| {
+                format!(
+                    "filament.length = {length:e} m, filament.filament_radius = {filament_radius:e} m: {e}"
+                )
+            })?,
+        Filament::Helix { .. } => RestShape::helix(helix(case)?),
+        other => {
+            return Err(format!(
+                "filament.shape = \"{}\": the rod solvers take helices and straight rods; use `flexhelix resistance` for other shapes",
+                other.shape_name()
+            ));
+        }
+    };
+    let rod = NonlinearRod::new(case.elasticity.bending_stiffness, case.elasticity.twist_stiffness)
+        .map_err(|e| format!("[elasticity] {e}"))?;
+    Ok(NonlinearProblem {
+        rest,
+        rod,
+        viscosity: case.viscosity,
+        load: load_case(case),
         model: model(case),
         rft_lambda: case.hydrodynamics.rft_lambda,
     })
@@ -125,6 +163,12 @@ pub fn problem_error(case: &Case, e: &ProblemError) -> String {
              thinner filament_radius or model = \"rft\""
         ),
         ProblemError::Sbt(e @ SbtError::TooThin { .. }) => sbt_error(case, e),
+        ProblemError::Nonlinear(flexhelix::NonlinearError::Sbt(e)) => sbt_error(case, e),
+        ProblemError::Nonlinear(e) => format!("elasticity.theory = \"nonlinear\": {e}"),
+        e @ ProblemError::NotOnDeformedShape { .. } => format!(
+            "hydrodynamics.model = \"{}\" with elasticity.theory = \"nonlinear\": {e}",
+            case.hydrodynamics.model.name()
+        ),
         ProblemError::TooLong { .. } => match &case.filament {
             Filament::Helix { extent: HelixExtent::Turns(n), .. } => format!("filament.turns = {n}: {e}"),
             Filament::Helix { extent: HelixExtent::Length(l), .. } => {

@@ -2,6 +2,7 @@
 
 use flexhelix::LineOfAction;
 use flexhelix::RftLambda;
+use flexhelix::Theory;
 use flexhelix::hydro::ModelKind;
 use flexhelix::hydro::keller_rubinow::{DEFAULT_TOLERANCE, Ends};
 use flexhelix::hydro::sbt::Collocation;
@@ -56,6 +57,8 @@ pub enum HelixExtent {
 pub struct Elasticity {
     pub bending_stiffness: f64,
     pub twist_stiffness: f64,
+    /// Linear (the paper's, default) or geometrically exact rod theory.
+    pub theory: Theory,
 }
 
 /// The load; `direction` is a unit vector (default +z).
@@ -71,8 +74,9 @@ pub enum Load {
     /// N = chi_a (t.E)(t x E), Eq. (22), with chi_a = `susceptibility_anisotropy`
     /// (C m/V or A m/T, either sign).
     Field { field: f64, susceptibility_anisotropy: f64, kind: FieldKind, direction: [f64; 3] },
-    /// Force F direction at the free end (N; may be negative).
-    EndForce { force: f64, line_of_action: LineOfAction, direction: [f64; 3] },
+    /// Force F direction at the free end (N; may be negative) along its line of action, plus a
+    /// dead end couple `moment` (N m, lab).
+    EndForce { force: f64, line_of_action: LineOfAction, direction: [f64; 3], moment: [f64; 3] },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -7,6 +7,7 @@
 
 mod build;
 mod case;
+pub mod continuation;
 mod error;
 mod parse;
 mod polyline;
@@ -15,7 +16,7 @@ pub mod run;
 pub mod schema;
 pub mod sweep;
 
-pub use build::{helix, model, problem, problem_error, sbt_error, shape};
+pub use build::{helix, load_case, model, nonlinear, problem, problem_error, sbt_error, shape};
 pub use case::{Case, Elasticity, FieldKind, Filament, HelixExtent, Hydrodynamics, Load};
 pub use error::{CaseError, Location};
 pub use parse::{parse_case, parse_case_table, parse_case_with};

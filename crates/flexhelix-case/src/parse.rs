@@ -56,7 +56,7 @@ use flexhelix::hydro::ModelKind;
 use flexhelix::hydro::keller_rubinow::Ends;
 use flexhelix::hydro::sbt::Collocation;
 use flexhelix::units::{self, Dimension, UnitError, dimension_name};
-use flexhelix::{LineOfAction, RftLambda};
+use flexhelix::{LineOfAction, RftLambda, Theory};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -86,7 +86,7 @@ macro_rules! raw_table {
 }
 
 raw_table!(RawFilament { shape, radius, pitch, turns, length, filament_radius, points, closed });
-raw_table!(RawElasticity { bending_stiffness, twist_stiffness });
+raw_table!(RawElasticity { bending_stiffness, twist_stiffness, theory });
 raw_table!(RawFluid { viscosity });
 raw_table!(RawLoad {
     kind,
@@ -97,7 +97,8 @@ raw_table!(RawLoad {
     susceptibility_anisotropy,
     force,
     line_of_action,
-    direction
+    direction,
+    moment
 });
 raw_table!(RawHydrodynamics {
     model,
@@ -298,6 +299,32 @@ impl Entry<'_> {
             return Err(self.invalid(format!("expected {want}, a finite value")));
         }
         Ok((v, d))
+    }
+
+    /// An array of three quantities of dimension `d` (lab components), e.g.
+    /// `["0 um", "0 um", "2 um"]`; bare numbers are SI.
+    fn quantity_vector(&self, d: Dimension) -> Result<[f64; 3], CaseError> {
+        let expected = format!(
+            "expected an array of three {}s [x, y, z], each a string with a unit such as \"{}\" or a bare number in SI",
+            dimension_name(d),
+            example_unit(d)
+        );
+        let toml::Value::Array(items) = self.value else { return Err(self.invalid(expected)) };
+        if items.len() != 3 {
+            return Err(self.invalid(expected));
+        }
+        let mut v = [0.0; 3];
+        for (i, item) in items.iter().enumerate() {
+            let component = Entry {
+                key: self.key.clone(),
+                written: self.written,
+                at: self.at,
+                key_at: self.key_at,
+                value: item,
+            };
+            v[i] = component.quantity1(d).map_err(|_| self.invalid(expected.clone()))?;
+        }
+        Ok(v)
     }
 
     fn quantity1(&self, d: Dimension) -> Result<f64, CaseError> {
@@ -507,6 +534,11 @@ pub fn parse_case_with(
         None => bending_stiffness,
     };
 
+    let theory = match ela.get("theory") {
+        Some(e) => e.named(Theory::NAMES, Theory::from_name)?,
+        None => Theory::Linear,
+    };
+
     let viscosity = match flu.get("viscosity") {
         Some(e) => Some(e.positive(D::VISCOSITY)?),
         None => None,
@@ -526,7 +558,7 @@ pub fn parse_case_with(
     let hydrodynamics = parse_hydrodynamics(&hyd)?;
     Ok(Case {
         filament,
-        elasticity: Elasticity { bending_stiffness, twist_stiffness },
+        elasticity: Elasticity { bending_stiffness, twist_stiffness, theory },
         viscosity,
         load,
         hydrodynamics,
@@ -706,13 +738,29 @@ fn parse_load(t: &Table<'_>) -> Result<Load, CaseError> {
         }
         _ => Load::EndForce {
             force: t.require("force", &why("the end force"))?.quantity1(D::FORCE)?,
-            line_of_action: t
-                .require(
+            line_of_action: {
+                let e = t.require(
                     "line_of_action",
-                    &why("`line_of_action = \"axis\"` (along the helix axis) or \"tip\" (through r(L))"),
-                )?
-                .named(LineOfAction::NAMES, LineOfAction::from_name)?,
+                    &why(
+                        "`line_of_action = \"axis\"` (along the helix axis), \"tip\" (through r(L)) or a lab \
+                         point [\"x um\", \"y um\", \"z um\"]",
+                    ),
+                )?;
+                match e.value {
+                    toml::Value::Array(_) => LineOfAction::Point(e.quantity_vector(D::LENGTH)?),
+                    _ => e.named(LineOfAction::NAMES, LineOfAction::from_name).map_err(|_| {
+                        e.invalid(format!(
+                            "expected one of {} or a lab point [\"0 um\", \"0 um\", \"2 um\"] (three lengths)",
+                            quoted_list(LineOfAction::NAMES)
+                        ))
+                    })?,
+                }
+            },
             direction: parse_direction(t)?,
+            moment: match t.get("moment") {
+                Some(e) => e.quantity_vector(D::TORQUE)?,
+                None => [0.0; 3],
+            },
         },
     })
 }

@@ -5,6 +5,7 @@ use crate::case::Case;
 use flexhelix::hydro::Resolution;
 use flexhelix::hydro::keller_rubinow::Ends;
 use flexhelix::inverse::{Observation, StiffnessFit};
+use flexhelix::numerics::vec3::{add, norm};
 use flexhelix::{Extension, Problem, Solution};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -28,6 +29,43 @@ pub struct SolveReport {
     pub units: BTreeMap<&'static str, &'static str>,
     /// Keller-Rubinow resolution and end treatment (null unless that model was used).
     pub keller_rubinow: Option<KrReport>,
+    /// "linear" or "nonlinear" (`[elasticity] theory`).
+    pub theory: &'static str,
+    /// The free end, deformed, lab frame.
+    pub tip: TipReport,
+    /// The linear theory's answer for the same case (nonlinear theory only, else null).
+    pub linear: Option<LinearReport>,
+    /// max over s of a |Omega - Omega0|, the largest surface strain (nonlinear only, else null).
+    pub max_strain: Option<f64>,
+    /// How the nonlinear solve went (nonlinear only, else null).
+    pub solver: Option<SolverReport>,
+}
+
+/// The free end.
+#[derive(Debug, Clone, Serialize)]
+pub struct TipReport {
+    /// r(L), m.
+    pub position: [f64; 3],
+    /// r(L) - r0(L), m.
+    pub displacement: [f64; 3],
+    /// Angle of the rotation taking the rest tip frame to the deformed one, rad.
+    pub rotation_angle: f64,
+}
+
+/// The linear theory's extension.
+#[derive(Debug, Clone, Serialize)]
+pub struct LinearReport {
+    pub dz: f64,
+    pub f: f64,
+}
+
+/// Newton and continuation statistics of a nonlinear solve.
+#[derive(Debug, Clone, Serialize)]
+pub struct SolverReport {
+    pub newton_iterations: usize,
+    pub continuation_steps: usize,
+    /// Largest residual of the collocation equations at the end, in the rod's internal units.
+    pub residual: f64,
 }
 
 /// How the Keller-Rubinow model resolved the filament.
@@ -58,9 +96,11 @@ impl KrReport {
     }
 }
 
-/// The helix as solved.
+/// The helix as solved (a straight rod: its length, zeros for the helix parameters).
 #[derive(Debug, Clone, Serialize)]
 pub struct FilamentReport {
+    /// "helix" or "straight".
+    pub shape: &'static str,
     pub pitch_angle: f64,
     pub contour_length: f64,
     pub curvature: f64,
@@ -72,9 +112,8 @@ pub struct FilamentReport {
 }
 
 impl SolveReport {
-    /// The report of `sol`, the solution of `p` built from `case`.
-    pub fn new(case: &Case, p: &Problem, sol: &Solution) -> Self {
-        let h = &p.helix;
+    /// The report of `sol`, the solution of `case`.
+    pub fn new(case: &Case, sol: &Solution) -> Self {
         let units = BTreeMap::from([
             ("lengths", "m"),
             ("angles", "rad"),
@@ -84,15 +123,29 @@ impl SolveReport {
             ("f, small_parameter, dz_over_length, turns", "1"),
         ]);
         SolveReport {
-            filament: FilamentReport {
-                pitch_angle: h.pitch_angle(),
-                contour_length: h.length(),
-                curvature: h.curvature(),
-                torsion: h.torsion(),
-                turns: h.turns(),
-                radius: h.radius(),
-                pitch: h.pitch(),
-                filament_radius: h.filament_radius(),
+            filament: match sol.rod.rest_helix() {
+                Some(h) => FilamentReport {
+                    shape: "helix",
+                    pitch_angle: h.pitch_angle(),
+                    contour_length: h.length(),
+                    curvature: h.curvature(),
+                    torsion: h.torsion(),
+                    turns: h.turns(),
+                    radius: h.radius(),
+                    pitch: h.pitch(),
+                    filament_radius: h.filament_radius(),
+                },
+                None => FilamentReport {
+                    shape: "straight",
+                    pitch_angle: 0.0,
+                    contour_length: sol.rod.length(),
+                    curvature: 0.0,
+                    torsion: 0.0,
+                    turns: 0.0,
+                    radius: 0.0,
+                    pitch: 0.0,
+                    filament_radius: case.filament.filament_radius(),
+                },
             },
             extension: sol.extension,
             small_parameter: sol.small_parameter,
@@ -106,6 +159,22 @@ impl SolveReport {
             collocation: sol.resolution.segments().map(|_| case.hydrodynamics.collocation.describe()),
             units,
             keller_rubinow: KrReport::new(case, sol.resolution),
+            theory: case.elasticity.theory.name(),
+            tip: {
+                let t = sol.rod.tip();
+                TipReport {
+                    position: add(sol.rod.rest_position(t.s), t.displacement),
+                    displacement: t.displacement,
+                    rotation_angle: norm(t.rotation),
+                }
+            },
+            linear: sol.nonlinear.as_ref().map(|n| LinearReport { dz: n.linear.dz, f: n.linear.f }),
+            max_strain: sol.nonlinear.as_ref().map(|n| n.max_strain),
+            solver: sol.nonlinear.as_ref().map(|n| SolverReport {
+                newton_iterations: n.stats.newton_iterations,
+                continuation_steps: n.stats.continuation_steps,
+                residual: n.stats.residual,
+            }),
         }
     }
 
@@ -118,6 +187,10 @@ impl SolveReport {
             .chain([self.small_parameter, e.dz_over_length])
             .chain(self.hydrodynamic_force)
             .chain(self.hydrodynamic_torque)
+            .chain(self.tip.position)
+            .chain([self.tip.rotation_angle])
+            .chain(self.linear.iter().flat_map(|l| [l.dz, l.f]))
+            .chain(self.max_strain)
             .find(|v| !v.is_finite())
     }
 }

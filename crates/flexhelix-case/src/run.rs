@@ -3,11 +3,11 @@
 
 use crate::CaseError;
 use crate::build::{self, problem_error, sbt_error};
-use crate::case::Case;
+use crate::case::{Case, Filament};
 use crate::report::{ResistanceReport, SolveReport, StiffnessReport};
 use flexhelix::hydro::{Model, ModelKind};
 use flexhelix::inverse::{self, InverseError, Observation};
-use flexhelix::{Problem, Solution};
+use flexhelix::{NonlinearProblem, Problem, Solution, Theory};
 
 /// Why a case could not be run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -40,10 +40,13 @@ impl Error {
     }
 }
 
-/// A solved case: the library problem, its solution and the report.
+/// A solved case: the library problem(s), the solution and the report.
 #[derive(Debug)]
 pub struct Solved {
-    pub problem: Problem,
+    /// The linear problem of a helix (None for a straight rod).
+    pub problem: Option<Problem>,
+    /// The geometrically exact rod's problem (`theory = "nonlinear"`, and straight rods).
+    pub nonlinear: Option<NonlinearProblem>,
     pub solution: Solution,
     pub report: SolveReport,
 }
@@ -54,15 +57,27 @@ pub struct Solved {
 /// [`Error::Invalid`] with a keyed message for anything the library refuses;
 /// [`Error::Internal`] for a non-finite result.
 pub fn solve(case: &Case) -> Result<Solved, Error> {
-    let problem = build::problem(case).map_err(Error::Invalid)?;
-    let solution = problem.solve().map_err(|e| Error::Invalid(problem_error(case, &e)))?;
-    let report = SolveReport::new(case, &problem, &solution);
+    let straight = matches!(case.filament, Filament::Straight { .. });
+    let problem = if straight { None } else { Some(build::problem(case).map_err(Error::Invalid)?) };
+    let nonlinear = if straight || case.elasticity.theory == Theory::Nonlinear {
+        Some(build::nonlinear(case).map_err(Error::Invalid)?)
+    } else {
+        None
+    };
+    let solution = match (&nonlinear, &problem, case.elasticity.theory) {
+        (Some(n), _, Theory::Nonlinear) => n.solve(),
+        (Some(n), _, Theory::Linear) => n.solve_linearised(),
+        (None, Some(p), _) => p.solve(),
+        (None, None, _) => return Err(Error::Internal("internal error: no rod problem was built".into())),
+    }
+    .map_err(|e| Error::Invalid(problem_error(case, &e)))?;
+    let report = SolveReport::new(case, &solution);
     if let Some(v) = report.non_finite() {
         return Err(Error::Internal(format!(
             "internal error: a result is not finite ({v}); please report this case"
         )));
     }
-    Ok(Solved { problem, solution, report })
+    Ok(Solved { problem, nonlinear, solution, report })
 }
 
 /// The slender-body resistance matrix of the case's filament (any shape), torque about the origin.
@@ -106,6 +121,14 @@ pub fn resistance(case: &Case) -> Result<ResistanceReport, Error> {
 /// # Errors
 /// As [`solve`], and the inverse problem's own ([`InverseError`], reworded).
 pub fn stiffness(case: &Case, obs: Observation) -> Result<StiffnessReport, Error> {
+    if case.elasticity.theory == Theory::Nonlinear {
+        return Err(Error::Invalid(
+            "elasticity.theory = \"nonlinear\": `flexhelix stiffness` fits the linear theory, in which dz(L) is \
+             proportional to 1/A; remove the theory key (or set \"linear\"), or fit A with a sweep of \
+             elasticity.bending_stiffness under the nonlinear theory"
+                .into(),
+        ));
+    }
     let problem = build::problem(case).map_err(Error::Invalid)?;
     let unit = match obs {
         Observation::Extension(_) => "m",

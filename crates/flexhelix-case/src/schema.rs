@@ -4,7 +4,7 @@
 use flexhelix::hydro::ModelKind;
 use flexhelix::hydro::sbt::Collocation;
 use flexhelix::units::{Dimension, dimension_name};
-use flexhelix::{LineOfAction, RftLambda};
+use flexhelix::{LineOfAction, RftLambda, Theory};
 use std::fmt::Write as _;
 
 /// What a key's value must be.
@@ -23,6 +23,10 @@ pub enum ValueKind {
     Path,
     /// An array of three numbers.
     Vector,
+    /// An array of three quantities of one of these dimensions (lab components).
+    QuantityVector(&'static [Dimension]),
+    /// One of these strings, or an array of three lengths (a lab point).
+    ChoiceOrPoint(&'static [&'static str]),
 }
 
 impl ValueKind {
@@ -38,6 +42,11 @@ impl ValueKind {
             ValueKind::Choice(c) => format!("one of {}", quoted_list(c)),
             ValueKind::Path => "file path".into(),
             ValueKind::Vector => "array of 3 numbers".into(),
+            ValueKind::QuantityVector(dims) => format!(
+                "array of 3 {}",
+                dims.iter().map(|d| dimension_name(*d)).collect::<Vec<_>>().join(" or ")
+            ),
+            ValueKind::ChoiceOrPoint(c) => format!("one of {}, or an array of 3 lengths (m)", quoted_list(c)),
         }
     }
 }
@@ -136,6 +145,13 @@ pub const CASE_KEYS: &[CaseKey] = &[
         "twist stiffness C, positive",
     ),
     key(
+        "elasticity.theory",
+        V::Choice(Theory::NAMES),
+        &[],
+        Some("linear"),
+        "linear: the paper's first-order rod theory (loads on the rest shape); nonlinear: the geometrically exact Kirchhoff rod (every load on the deformed shape, any size)",
+    ),
+    key(
         "fluid.viscosity",
         V::Quantity(&[D::VISCOSITY]),
         &[],
@@ -187,10 +203,10 @@ pub const CASE_KEYS: &[CaseKey] = &[
     ),
     key(
         "load.line_of_action",
-        V::Choice(LineOfAction::NAMES),
+        V::ChoiceOrPoint(LineOfAction::NAMES),
         &["end-force"],
         None,
-        "axis: along the helix axis (end moment R F, Eq. 23); tip: through r(L), no end moment (Eq. 24); required",
+        "axis: along the helix axis (end moment R F, Eq. 23); tip: through r(L), no end moment (Eq. 24); [x, y, z]: through that fixed lab point (end moment (p - r(L)) x F); required",
     ),
     key(
         "load.direction",
@@ -198,6 +214,13 @@ pub const CASE_KEYS: &[CaseKey] = &[
         &["weight", "field", "end-force"],
         Some("[0, 0, 1]"),
         "direction of the load, normalised; must not be zero",
+    ),
+    key(
+        "load.moment",
+        V::QuantityVector(&[D::TORQUE]),
+        &["end-force"],
+        Some("[0, 0, 0]"),
+        "dead end couple at s = L, lab components, e.g. [\"0 pN um\", \"0 pN um\", \"0.1 pN um\"]; scales with `force` in continuation",
     ),
     key(
         "hydrodynamics.model",

@@ -118,7 +118,10 @@ collocation = "averaged"
             filament_radius: 1e-8
         }
     );
-    assert_eq!(c.elasticity, Elasticity { bending_stiffness: 1e-24, twist_stiffness: 2e-24 });
+    assert_eq!(
+        c.elasticity,
+        Elasticity { bending_stiffness: 1e-24, twist_stiffness: 2e-24, theory: flexhelix::Theory::Linear }
+    );
     assert_eq!(c.load, Load::Rotation { angular_velocity: 628.0 });
     assert_eq!(
         c.hydrodynamics,
@@ -207,11 +210,21 @@ fn loads_to_si() {
     );
     assert_eq!(
         load("kind = \"end-force\"\nforce = \"1 pN\"\nline_of_action = \"axis\""),
-        Load::EndForce { force: 1e-12, line_of_action: LineOfAction::Axis, direction: [0.0, 0.0, 1.0] }
+        Load::EndForce {
+            force: 1e-12,
+            line_of_action: LineOfAction::Axis,
+            direction: [0.0, 0.0, 1.0],
+            moment: [0.0; 3]
+        }
     );
     assert_eq!(
         load("kind = \"end-force\"\nforce = \"-2 pN\"\nline_of_action = \"tip\"\ndirection = [0, 0, -1]"),
-        Load::EndForce { force: -2e-12, line_of_action: LineOfAction::Tip, direction: [0.0, 0.0, -1.0] }
+        Load::EndForce {
+            force: -2e-12,
+            line_of_action: LineOfAction::Tip,
+            direction: [0.0, 0.0, -1.0],
+            moment: [0.0; 3]
+        }
     );
 }
 
@@ -705,6 +718,12 @@ fn valid_cases(dir: &Path) -> Vec<String> {
             load_block,
             "kind = \"end-force\"\nforce = \"1 pN\"\nline_of_action = \"tip\"\ndirection = [0, 0, 1]",
         ),
+        replace(
+            &with_line(h, "elasticity", "theory = \"nonlinear\""),
+            load_block,
+            "kind = \"end-force\"\nforce = \"1 pN\"\nline_of_action = [\"0 um\", \"0 um\", \"2 um\"]\n\
+             moment = [\"0 pN um\", \"0 pN um\", \"0.1 pN um\"]",
+        ),
     ]
 }
 
@@ -744,6 +763,8 @@ fn sample(k: &CaseKey) -> String {
         ValueKind::Choice(c) => format!("\"{}\"", c[0]),
         ValueKind::Path => "\"p.csv\"".into(),
         ValueKind::Vector => "[0, 0, 1]".into(),
+        ValueKind::QuantityVector(_) => "[\"0 pN um\", \"0 pN um\", \"0.1 pN um\"]".into(),
+        ValueKind::ChoiceOrPoint(c) => format!("\"{}\"", c[0]),
     }
 }
 

@@ -104,7 +104,7 @@ pub fn case_and_solve(data: &[u8]) -> Outcome {
         Err(e) => return rejected(e.to_string()),
     };
     let report = solved.report;
-    let human = solve::summary(&c, &solved.problem, &report);
+    let human = solve::summary(&c, &report);
     assert!(human.contains("dz(L) ="));
     let json = serde_json::to_string(&report).expect("the report serialises");
     let back: serde_json::Value = serde_json::from_str(&json).expect("the JSON reads back");

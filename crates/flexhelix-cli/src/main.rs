@@ -4,7 +4,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 use flexhelix_cli::output::{UserError, case_error, read_case, write_atomic};
 use flexhelix_cli::shipped::{SHIPPED_CASES, summary_line};
-use flexhelix_cli::{reproduce, resistance, solve, stiffness, sweep};
+use flexhelix_cli::{continuation, reproduce, resistance, solve, stiffness, sweep};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -37,6 +37,35 @@ enum Command {
         /// Number of intervals in the profile.
         #[arg(long, default_value_t = 400, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
         samples: u32,
+    },
+    /// Follow the equilibrium branch of the geometrically exact rod from zero load to --to
+    /// (pseudo-arclength: passes folds; folds and bifurcations located).
+    #[command(
+        after_help = "Writes DIR/branch.csv (load, dz, tip_x, tip_y, tip_z, tip_rotation_angle, linear_dz, stable), \
+DIR/branch.json and DIR/branch.svg/.png.\nExamples:\n  flexhelix continuation cases/close-coil-pulled-nonlinear.toml --to \"2 pN\" --out branch\n  \
+flexhelix continuation cases/euler-column.toml --to \"2 pN\" --steps 40 --out euler --json"
+    )]
+    Continuation {
+        /// Case file (TOML); its load kind and direction set the load that grows.
+        case: PathBuf,
+        /// Final magnitude of the case's load (its main key), with units, e.g. "5 pN", "50 um/s".
+        #[arg(long, value_name = "VALUE", allow_hyphen_values = true)]
+        to: String,
+        /// Steps the branch would take if it were straight (the first arclength step is 1/steps).
+        #[arg(long, default_value_t = 100, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        steps: u32,
+        /// Output directory.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Print branch.json instead of the summary.
+        #[arg(long)]
+        json: bool,
+        /// No progress spinner.
+        #[arg(long)]
+        quiet: bool,
+        /// Write into a non-empty directory, replacing files of the same names.
+        #[arg(long)]
+        force: bool,
     },
     /// The 6 x 6 slender-body resistance matrix of the case's filament (any shape).
     #[command(after_help = "Example:\n  flexhelix resistance cases/open-coil-rotation-sbt.toml --json\n\n\
@@ -141,7 +170,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Solve { case, json, profile, samples } => {
             let c = read_case(&case)?;
             let solved = flexhelix_case::run::solve(&c).map_err(|e| case_error(&case, e))?;
-            let (problem, report) = (&solved.problem, &solved.report);
+            let report = &solved.report;
             if let Some(path) = profile {
                 let bytes = solve::profile_csv(&solved.solution, samples as usize)?;
                 write_atomic(&path, &bytes).with_context(|| format!("--profile {}", path.display()))?;
@@ -149,7 +178,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if json {
                 println!("{}", serde_json::to_string_pretty(report)?);
             } else {
-                print!("{}", solve::summary(&c, problem, report));
+                print!("{}", solve::summary(&c, report));
             }
         }
         Command::Resistance { case, json } => {
@@ -179,6 +208,17 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::CaseReference => print!("{}", flexhelix_case::case_reference()),
         Command::Stiffness { case, extension, slope, json } => {
             stiffness::run(&stiffness::StiffnessArgs { case, extension, slope, json })?;
+        }
+        Command::Continuation { case, to, steps, out, json, quiet, force } => {
+            continuation::run(&continuation::ContinuationArgs {
+                case,
+                to,
+                steps: steps as usize,
+                out,
+                json,
+                quiet,
+                force,
+            })?;
         }
         Command::Sweep { sweep, merge, out, shard, force, quiet } => {
             sweep::run(&sweep::SweepArgs { sweep, merge, out, shard, force, quiet })?;

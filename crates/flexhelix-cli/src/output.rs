@@ -104,6 +104,17 @@ pub fn read_case(path: &Path) -> anyhow::Result<flexhelix_case::Case> {
 
 /// A progress bar on stderr with `template` ({bar}, {pos}, {len}, {msg}, ...), hidden with
 /// `quiet` or when stderr is not a terminal.
+/// A spinner on stderr for a long computation without a known count (hidden when quiet or not a
+/// terminal).
+pub fn spinner(quiet: bool, message: &'static str) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new_spinner();
+    pb.set_message(message);
+    pb
+}
+
 pub fn progress(quiet: bool, total: u64, template: &str) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();

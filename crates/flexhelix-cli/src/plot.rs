@@ -219,6 +219,42 @@ pub fn line_chart(chart: &Chart, svg: &Path, png: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// dz(L) against the load of a continuation branch: the nonlinear branch (markers where
+/// unstable) beside the linear theory, folds and bifurcations marked.
+pub fn branch_chart(
+    r: &flexhelix_case::continuation::BranchReport,
+    svg: &Path,
+    png: &Path,
+) -> anyhow::Result<()> {
+    let scale = |v: f64| v * 1e6;
+    let nl: Vec<(f64, f64)> = r.points.iter().map(|p| (p.load, scale(p.dz))).collect();
+    let lin: Vec<(f64, f64)> =
+        r.points.iter().filter_map(|p| p.linear_dz.map(|l| (p.load, scale(l)))).collect();
+    let mut series =
+        vec![Series { name: "nonlinear".into(), points: nl, style: LineStyle::Solid, color: PALETTE[0] }];
+    if !lin.is_empty() {
+        series.push(Series {
+            name: "linear".into(),
+            points: lin,
+            style: LineStyle::Dashed,
+            color: PALETTE[1],
+        });
+    }
+    let xs = r.points.iter().map(|p| p.load);
+    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let chart = Chart {
+        title: String::new(),
+        x_label: format!("{} ({})", r.load_key, r.load_unit),
+        y_label: "dz(L) (um)".into(),
+        x_range: if hi > lo { (lo, hi) } else { (lo - 1.0, lo + 1.0) },
+        y_range: Chart::fit_y(&series, &[], 0.05),
+        series,
+        legend: LegendPosition::UpperLeft,
+        size: (1800, 1350),
+    };
+    line_chart(&chart, svg, png)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,9 +4,11 @@
 pub const SHIPPED_CASES: &[(&str, &str)] = &[
     ("close-coil-axial-flow.toml", include_str!("../../../cases/close-coil-axial-flow.toml")),
     ("close-coil-axial-flow-sbt.toml", include_str!("../../../cases/close-coil-axial-flow-sbt.toml")),
+    ("close-coil-pulled-nonlinear.toml", include_str!("../../../cases/close-coil-pulled-nonlinear.toml")),
     ("close-coil-rotation.toml", include_str!("../../../cases/close-coil-rotation.toml")),
     ("end-force-axis.toml", include_str!("../../../cases/end-force-axis.toml")),
     ("end-force-tip.toml", include_str!("../../../cases/end-force-tip.toml")),
+    ("euler-column.toml", include_str!("../../../cases/euler-column.toml")),
     ("field-electric.toml", include_str!("../../../cases/field-electric.toml")),
     ("field-magnetic.toml", include_str!("../../../cases/field-magnetic.toml")),
     ("left-handed-rotation.toml", include_str!("../../../cases/left-handed-rotation.toml")),

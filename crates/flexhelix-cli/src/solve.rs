@@ -1,38 +1,48 @@
 //! `flexhelix solve`: the human summary and the `--profile` CSV of a solved case.
 
 use crate::output::{si, sig, vec};
-use flexhelix::{LineOfAction, Problem, Solution};
+use flexhelix::{LineOfAction, Solution};
 use flexhelix_case::report::SolveReport;
 use flexhelix_case::{Case, FieldKind, Load};
 use std::fmt::Write as _;
 
 /// Human-readable summary.
-pub fn summary(case: &Case, p: &Problem, r: &SolveReport) -> String {
-    let h = &p.helix;
+pub fn summary(case: &Case, r: &SolveReport) -> String {
+    let h = &r.filament;
     let mut s = String::new();
-    let hand = if h.pitch() > 0.0 { "right-handed" } else { "left-handed" };
+    if h.shape == "straight" {
+        let _ = writeln!(
+            s,
+            "rod        straight, L = {}, a = {}",
+            si(h.contour_length, "m"),
+            si(h.filament_radius, "m")
+        );
+    } else {
+        let hand = if h.pitch > 0.0 { "right-handed" } else { "left-handed" };
+        let _ = writeln!(
+            s,
+            "helix      R = {}, P = {} ({hand}), L = {} ({} turns), a = {}",
+            si(h.radius, "m"),
+            si(h.pitch, "m"),
+            si(h.contour_length, "m"),
+            sig(h.turns),
+            si(h.filament_radius, "m")
+        );
+        let _ = writeln!(
+            s,
+            "           alpha = {} ({} deg), kappa0 = {}, tau0 = {}",
+            si(h.pitch_angle, "rad"),
+            sig(h.pitch_angle.to_degrees()),
+            si(h.curvature, "1/m"),
+            si(h.torsion, "1/m")
+        );
+    }
     let _ = writeln!(
         s,
-        "helix      R = {}, P = {} ({hand}), L = {} ({} turns), a = {}",
-        si(h.radius(), "m"),
-        si(h.pitch(), "m"),
-        si(h.length(), "m"),
-        sig(h.turns()),
-        si(h.filament_radius(), "m")
-    );
-    let _ = writeln!(
-        s,
-        "           alpha = {} ({} deg), kappa0 = {}, tau0 = {}",
-        si(h.pitch_angle(), "rad"),
-        sig(h.pitch_angle().to_degrees()),
-        si(h.curvature(), "1/m"),
-        si(h.torsion(), "1/m")
-    );
-    let _ = writeln!(
-        s,
-        "rod        A = {}, C = {}",
-        si(p.rod.bending_stiffness(), "N m^2"),
-        si(p.rod.twist_stiffness(), "N m^2")
+        "rod        A = {}, C = {}, {} theory",
+        si(case.elasticity.bending_stiffness, "N m^2"),
+        si(case.elasticity.twist_stiffness, "N m^2"),
+        r.theory
     );
     let _ = writeln!(s, "load       {}", describe(&case.load));
     if case.load.is_hydrodynamic() {
@@ -71,6 +81,28 @@ pub fn summary(case: &Case, p: &Problem, r: &SolveReport) -> String {
         sig(r.extension.f)
     );
     let _ = writeln!(s, "           small parameter = {}", sig(r.small_parameter));
+    let _ = writeln!(
+        s,
+        "tip        r(L) = {}, rotated by {}",
+        vec(r.tip.position, "m"),
+        si(r.tip.rotation_angle, "rad")
+    );
+    if let (Some(l), Some(m), Some(k)) = (&r.linear, r.max_strain, &r.solver) {
+        let _ = writeln!(
+            s,
+            "linear     dz(L) = {}   f = {} (linear theory, for comparison)",
+            si(l.dz, "m"),
+            sig(l.f)
+        );
+        let _ = writeln!(
+            s,
+            "solver     {} Newton iterations, {} continuation steps, residual {}; max surface strain {}",
+            k.newton_iterations,
+            k.continuation_steps,
+            sig(k.residual),
+            sig(m)
+        );
+    }
     if case.load.is_hydrodynamic() {
         let _ = writeln!(s, "fluid on filament: force {}", vec(r.hydrodynamic_force, "N"));
         let _ =
@@ -82,10 +114,11 @@ pub fn summary(case: &Case, p: &Problem, r: &SolveReport) -> String {
     s
 }
 
-/// The `--profile` CSV: s and, in lab components, K, N, F, M, theta, dr (plus K in frame components).
-/// With slender-body loads the rows are the segment midpoints (K per segment) and the two ends.
+/// The `--profile` CSV: s and, in lab components, K, N, F, M, theta, dr (plus K in frame
+/// components), the deformed centreline r and the rest one r0. With slender-body loads the rows
+/// are the segment midpoints (K per segment) and the two ends. For the nonlinear theory theta is
+/// the rotation vector of the rest frame to the deformed one and K, N act on the deformed shape.
 pub fn profile_csv(sol: &Solution, samples: usize) -> anyhow::Result<Vec<u8>> {
-    let h = sol.rod.rest();
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["s_m".to_string()];
     for (name, unit, axes) in [
@@ -96,11 +129,13 @@ pub fn profile_csv(sol: &Solution, samples: usize) -> anyhow::Result<Vec<u8>> {
         ("M", "N_m", ["x", "y", "z"]),
         ("theta", "rad", ["x", "y", "z"]),
         ("dr", "m", ["x", "y", "z"]),
+        ("", "m", ["x", "y", "z"]),
+        ("", "m", ["x0", "y0", "z0"]),
     ] {
         header.extend(axes.iter().map(|a| format!("{name}{a}_{unit}")));
     }
     w.write_record(&header)?;
-    let l = h.length();
+    let l = sol.rod.length();
     let points: Vec<f64> = match sol.resolution.segments() {
         Some(n) => {
             std::iter::once(0.0).chain((0..n).map(|k| l * (k as f64 + 0.5) / n as f64)).chain([l]).collect()
@@ -109,11 +144,12 @@ pub fn profile_csv(sol: &Solution, samples: usize) -> anyhow::Result<Vec<u8>> {
     };
     for s in points {
         let st = sol.rod.state(s);
-        let k = sol.loading.force_density_lab(h, s);
+        let (k, n) = sol.load_density(s);
         let kf = st.frame.to_frame(k);
-        let n = sol.loading.torque_density_lab(h, s);
+        let r0 = sol.rod.rest_position(s);
+        let r = flexhelix::numerics::vec3::add(r0, st.displacement);
         let mut row = vec![s];
-        for v in [k, kf, n, st.force, st.moment, st.rotation, st.displacement] {
+        for v in [k, kf, n, st.force, st.moment, st.rotation, st.displacement, r, r0] {
             row.extend(v);
         }
         w.write_record(row.iter().map(|x| format!("{x:e}")))?;
@@ -147,14 +183,21 @@ pub fn describe(load: &Load) -> String {
                 si(susceptibility_anisotropy, cu)
             )
         }
-        Load::EndForce { force, line_of_action, direction } => format!(
-            "end force {} along {}, line of action {}",
-            si(force, "N"),
-            vec(direction, ""),
-            match line_of_action {
-                LineOfAction::Axis => "the helix axis (Eq. 23)",
-                LineOfAction::Tip => "through the tip, no end moment (Eq. 24)",
+        Load::EndForce { force, line_of_action, direction, moment } => {
+            format!(
+                "end force {} along {}, line of action {}",
+                si(force, "N"),
+                vec(direction, ""),
+                match line_of_action {
+                    LineOfAction::Axis => "the helix axis (Eq. 23)".into(),
+                    LineOfAction::Tip => "through the tip, no end moment (Eq. 24)".into(),
+                    LineOfAction::Point(p) => format!("through the point {}", vec(p, "m")),
+                }
+            ) + &if moment == [0.0; 3] {
+                String::new()
+            } else {
+                format!(", end couple {}", vec(moment, "N m"))
             }
-        ),
+        }
     }
 }

@@ -461,9 +461,9 @@ fn rows() -> Vec<Row> {
             "solve_not_a_helix",
             Solve(POLYLINE.replace(
                 "shape = \"polyline\"\npoints = \"path.csv\"",
-                "shape = \"straight\"\nlength = \"10 um\"",
+                "shape = \"ring\"\nradius = \"10 um\"",
             )),
-            &["filament.shape = \"straight\"", "helices only", "flexhelix resistance"],
+            &["filament.shape = \"ring\"", "helices only", "flexhelix resistance"],
         ),
         row(
             "resistance_needs_viscosity",

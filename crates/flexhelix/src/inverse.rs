@@ -134,6 +134,7 @@ mod tests {
                     force: 1e-12,
                     line_of_action: LineOfAction::Tip,
                     direction: [0.0, 0.0, 1.0],
+                    moment: [0.0; 3],
                 },
                 0.7,
             ),

@@ -25,6 +25,8 @@ pub use geometry::{Frame, GeometryError, Helix};
 pub use hydro::Model;
 pub use hydro::rft::{Rft, RftLambda};
 pub use loads::{Basis, Distributed, EndLoad, LineOfAction, LoadError, Loading, Profile};
-pub use problem::{Extension, LoadCase, Problem, ProblemError, Solution, Warning};
+pub use problem::{
+    Extension, LoadCase, NonlinearProblem, NonlinearSummary, Problem, ProblemError, Solution, Theory, Warning,
+};
 pub use rod::nonlinear::{LoadSet, NonlinearError, NonlinearRod, NonlinearSolution, RestShape};
 pub use rod::{Deformation, LinearRod, RodError, RodSolution, RodState};

@@ -130,17 +130,20 @@ impl Distributed {
 }
 
 /// Where an end force at s = L acts.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LineOfAction {
     /// Through the point of the helix axis at height z(L), rigidly joined to the tip (Eq. 23):
     /// end moment (p - r(L)) x F with p = (0, 0, z(L)).
     Axis,
     /// At the tip r(L) with no end moment (Eq. 24).
     Tip,
+    /// Through the fixed lab point p: end moment (p - r(L)) x F.
+    Point(Vec3),
 }
 
 impl LineOfAction {
-    /// Both, in the order of [`LineOfAction::NAMES`].
+    /// The named ones, in the order of [`LineOfAction::NAMES`] (a [`LineOfAction::Point`] is
+    /// given by its coordinates).
     pub const ALL: [LineOfAction; 2] = [LineOfAction::Axis, LineOfAction::Tip];
     /// The names, as written in case files.
     pub const NAMES: &'static [&'static str] = &["axis", "tip"];
@@ -149,6 +152,7 @@ impl LineOfAction {
         match self {
             LineOfAction::Axis => "axis",
             LineOfAction::Tip => "tip",
+            LineOfAction::Point(_) => "point",
         }
     }
     /// The line of action of a name in [`LineOfAction::NAMES`].
@@ -176,12 +180,12 @@ impl Default for EndLoad {
 impl EndLoad {
     /// Internal force and moment at s = L: F(L) and M(L) about r(L), lab components.
     pub fn at_tip(&self, helix: &Helix) -> (Vec3, Vec3) {
+        let tip = helix.position(helix.length());
         let arm = match self.line_of_action {
             LineOfAction::Tip => ZERO,
-            LineOfAction::Axis => {
-                let tip = helix.position(helix.length());
-                sub([0.0, 0.0, tip[2]], tip)
-            }
+            LineOfAction::Axis => sub([0.0, 0.0, tip[2]], tip),
+            // Dead force through a lab point: to first order the arm of the rest tip.
+            LineOfAction::Point(p) => sub(p, tip),
         };
         (self.force, crate::numerics::vec3::add(self.moment, cross(arm, self.force)))
     }

@@ -27,13 +27,23 @@ fn loads() -> [(&'static str, LoadCase, Exact, Leading); 6] {
         ),
         (
             "end-force axis",
-            LoadCase::EndForce { force: 1e-12, line_of_action: LineOfAction::Axis, direction: Z },
+            LoadCase::EndForce {
+                force: 1e-12,
+                line_of_action: LineOfAction::Axis,
+                direction: Z,
+                moment: [0.0; 3],
+            },
             cf::f_end_force_axis,
             cf::f_end_force_axis_leading,
         ),
         (
             "end-force tip",
-            LoadCase::EndForce { force: 1e-12, line_of_action: LineOfAction::Tip, direction: Z },
+            LoadCase::EndForce {
+                force: 1e-12,
+                line_of_action: LineOfAction::Tip,
+                direction: Z,
+                moment: [0.0; 3],
+            },
             cf::f_end_force_tip,
             cf::f_end_force_tip_leading,
         ),

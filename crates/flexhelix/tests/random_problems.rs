@@ -15,11 +15,21 @@ fn load(kind: usize) -> (LoadCase, Cf) {
         2 => (LoadCase::Weight { force_per_length: 1e-6, direction: Z }, Cf::Weight),
         3 => (LoadCase::Field { field: 1e5, susceptibility_anisotropy: 1e-25, direction: Z }, Cf::Field),
         4 => (
-            LoadCase::EndForce { force: 1e-13, line_of_action: LineOfAction::Axis, direction: Z },
+            LoadCase::EndForce {
+                force: 1e-13,
+                line_of_action: LineOfAction::Axis,
+                direction: Z,
+                moment: [0.0; 3],
+            },
             Cf::EndForceAxis,
         ),
         _ => (
-            LoadCase::EndForce { force: 1e-13, line_of_action: LineOfAction::Tip, direction: Z },
+            LoadCase::EndForce {
+                force: 1e-13,
+                line_of_action: LineOfAction::Tip,
+                direction: Z,
+                moment: [0.0; 3],
+            },
             Cf::EndForceTip,
         ),
     }

@@ -153,8 +153,8 @@ proptest! {
             1 => (LoadCase::Rotation { angular_velocity: 600.0 }, Cf::Rotation),
             2 => (LoadCase::Weight { force_per_length: 1e-7, direction: z }, Cf::Weight),
             3 => (LoadCase::Field { field: 1e6, susceptibility_anisotropy: 5e-25, direction: z }, Cf::Field),
-            4 => (LoadCase::EndForce { force: 1e-13, line_of_action: LineOfAction::Axis, direction: z }, Cf::EndForceAxis),
-            _ => (LoadCase::EndForce { force: 1e-13, line_of_action: LineOfAction::Tip, direction: z }, Cf::EndForceTip),
+            4 => (LoadCase::EndForce { force: 1e-13, line_of_action: LineOfAction::Axis, direction: z, moment: [0.0; 3] }, Cf::EndForceAxis),
+            _ => (LoadCase::EndForce { force: 1e-13, line_of_action: LineOfAction::Tip, direction: z, moment: [0.0; 3] }, Cf::EndForceTip),
         };
         let h = helix(alpha, left, 10f64.powf(log_l));
         let ratio = 10f64.powf(log_ratio);

@@ -104,8 +104,24 @@ fn mirror_symmetry_of_the_dimensionless_extensions() {
         (LoadCase::Rotation { angular_velocity: 2.0 * PI * 100.0 }, -1.0),
         (LoadCase::Weight { force_per_length: 1e-6, direction: z }, 1.0),
         (LoadCase::Field { field: 1e6, susceptibility_anisotropy: 5e-25, direction: z }, 1.0),
-        (LoadCase::EndForce { force: 1e-12, line_of_action: LineOfAction::Axis, direction: z }, 1.0),
-        (LoadCase::EndForce { force: 1e-12, line_of_action: LineOfAction::Tip, direction: z }, 1.0),
+        (
+            LoadCase::EndForce {
+                force: 1e-12,
+                line_of_action: LineOfAction::Axis,
+                direction: z,
+                moment: [0.0; 3],
+            },
+            1.0,
+        ),
+        (
+            LoadCase::EndForce {
+                force: 1e-12,
+                line_of_action: LineOfAction::Tip,
+                direction: z,
+                moment: [0.0; 3],
+            },
+            1.0,
+        ),
     ];
     for ratio in [1.0, 0.7, 22.7] {
         for (load, parity) in loads {
@@ -128,7 +144,12 @@ fn straight_limit_has_no_extension() {
         helix: h,
         ..problem(
             2.4e-6,
-            LoadCase::EndForce { force: 1e-12, line_of_action: LineOfAction::Axis, direction: z },
+            LoadCase::EndForce {
+                force: 1e-12,
+                line_of_action: LineOfAction::Axis,
+                direction: z,
+                moment: [0.0; 3],
+            },
             1.0,
         )
     };

@@ -22,7 +22,12 @@ pub fn equations() -> anyhow::Result<Vec<EquationRow>> {
     let eq23 = 1.0 - x * u.sin() / alpha.sin();
     let end = |line: LineOfAction| -> anyhow::Result<f64> {
         let p = Problem {
-            load: LoadCase::EndForce { force: 1e-12, line_of_action: line, direction: [0.0, 0.0, 1.0] },
+            load: LoadCase::EndForce {
+                force: 1e-12,
+                line_of_action: line,
+                direction: [0.0, 0.0, 1.0],
+                moment: [0.0; 3],
+            },
             ..FigureF::AxialFlow.problem(alpha)?
         };
         Ok(p.solve()?.extension.f)

@@ -15,8 +15,8 @@ pub enum LoadCase {
     Weight { force_per_length: f64, direction: Vec3 },
     /// Uniform field (V/m or T) along `direction`; chi_a in C m/V or A m/T (Eqs. 22, 27).
     Field { field: f64, susceptibility_anisotropy: f64, direction: Vec3 },
-    /// End force (N) along `direction` (Eqs. 23-24).
-    EndForce { force: f64, line_of_action: LineOfAction, direction: Vec3 },
+    /// End force (N) along `direction` (Eqs. 23-24), plus a dead end couple `moment` (N m, lab).
+    EndForce { force: f64, line_of_action: LineOfAction, direction: Vec3, moment: Vec3 },
 }
 
 impl LoadCase {

@@ -2,10 +2,12 @@
 //! model in; the extension, its dimensionless form f (Eqs. 25-27), totals and warnings out.
 
 mod load_case;
+mod nonlinear;
 mod solution;
 mod warnings;
 
 pub use load_case::LoadCase;
+pub use nonlinear::{NonlinearProblem, NonlinearSummary, Theory};
 pub use solution::{Extension, Solution};
 pub use warnings::Warning;
 
@@ -53,6 +55,15 @@ pub enum ProblemError {
     BadMagnitude(f64),
     #[error("susceptibility_anisotropy = {0:e} is not finite")]
     BadSusceptibility(f64),
+    #[error("end moment {0:?} must be finite")]
+    BadMoment(Vec3),
+    #[error(
+        "the {model} model is not available on the deformed shape (theory = \"nonlinear\"): use \"sbt\" or \"rft\""
+    )]
+    NotOnDeformedShape { model: &'static str },
+    /// The geometrically exact rod's errors (no convergence, self-contact, discretisation).
+    #[error("{0}")]
+    Nonlinear(crate::rod::nonlinear::NonlinearError),
     #[error(transparent)]
     Rft(#[from] RftError),
     #[error(transparent)]
@@ -166,11 +177,14 @@ impl Problem {
                     scale(field, unit(direction)?),
                 ))
             }
-            LoadCase::EndForce { force, line_of_action, direction } => {
+            LoadCase::EndForce { force, line_of_action, direction, moment } => {
+                if !moment.iter().all(|c| c.is_finite()) {
+                    return Err(ProblemError::BadMoment(moment));
+                }
                 Loading::new().with_end_load(EndLoad {
                     force: scale(force, unit(direction)?),
                     line_of_action,
-                    moment: ZERO,
+                    moment,
                 })
             }
         })
@@ -244,8 +258,11 @@ impl Problem {
             let s1 = unit.extension_scale(zeta_par)?;
             if s1 == 0.0 { 0.0 } else { unit.rod.solve(&unit.helix, &unit.loading()?)?.dz() / l / s1 }
         };
-        let (hydrodynamic_force, hydrodynamic_torque) =
-            if self.load.is_hydrodynamic() { distributed_totals(&rod, &loading) } else { (ZERO, ZERO) };
+        let (hydrodynamic_force, hydrodynamic_torque) = if self.load.is_hydrodynamic() {
+            distributed_totals(&self.helix, &rod, &loading)
+        } else {
+            (ZERO, ZERO)
+        };
         let mut warnings = Vec::new();
         let small_parameter = scale_.abs();
         if small_parameter > 0.1 {
@@ -294,6 +311,7 @@ impl Problem {
             warnings,
             rod: Box::new(rod),
             loading,
+            nonlinear: None,
         })
     }
 
@@ -323,8 +341,7 @@ impl Problem {
 /// Total distributed force Int K ds and torque about the origin Int (r x K + N) ds, read off
 /// the exact rod solution by global equilibrium: F(0) = F(L) + Int K, and
 /// M(0) + r(0) x F(0) = Int (r x K + N) + r(L) x F(L) + M(L).
-pub fn distributed_totals(rod: &dyn Deformation, loading: &Loading) -> (Vec3, Vec3) {
-    let h = rod.rest();
+pub fn distributed_totals(h: &Helix, rod: &dyn Deformation, loading: &Loading) -> (Vec3, Vec3) {
     let base = rod.state(0.0);
     let (f_end, m_end) = loading.end.at_tip(h);
     let force = sub(base.force, f_end);

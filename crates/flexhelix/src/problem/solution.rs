@@ -36,5 +36,23 @@ pub struct Solution {
     /// The solved rod (the linear theory's [`crate::rod::RodSolution`]), read through the
     /// theory-independent [`Deformation`].
     pub rod: Box<dyn Deformation>,
+    /// The loads of the linear theory (on the rest shape); empty for the nonlinear theory,
+    /// whose loads act on the deformed shape ([`Solution::load_density`]).
     pub loading: Loading,
+    /// The nonlinear theory's extras (None for the linear theory).
+    pub nonlinear: Option<super::NonlinearSummary>,
+}
+
+impl Solution {
+    /// Force and torque per length (K, N), lab, at s: on the deformed shape for the nonlinear
+    /// theory, on the rest helix for the linear one.
+    pub fn load_density(&self, s: f64) -> (Vec3, Vec3) {
+        if let Some(kn) = self.rod.load_density(s) {
+            return kn;
+        }
+        match self.rod.rest_helix() {
+            Some(h) => (self.loading.force_density_lab(h, s), self.loading.torque_density_lab(h, s)),
+            None => ([0.0; 3], [0.0; 3]),
+        }
+    }
 }

@@ -17,6 +17,8 @@ pub enum Warning {
     /// The whole filament is short compared with its thickness: ln(L/a) < 3, so both RFT and SBT
     /// (asymptotic in a/L) are rough (a fraction of a turn can pass the per-turn NotSlender test).
     ShortFilament { length_over_radius: f64 },
+    /// A warning of the geometrically exact rod (coarse mesh, large strain, critical point).
+    Nonlinear(crate::rod::nonlinear::NonlinearWarning),
 }
 
 impl fmt::Display for Warning {
@@ -24,12 +26,14 @@ impl fmt::Display for Warning {
         match self {
             Warning::SmallParameter { value } => write!(
                 f,
-                "small parameter {value:.3} > 0.1: the load is not small, linear theory is outside its domain"
+                "small parameter {value:.3} > 0.1: the load is not small, linear theory is outside its domain; \
+                 [elasticity] theory = \"nonlinear\" solves the case"
             ),
             Warning::LargeDeflection { max_rotation, max_displacement_over_length } => write!(
                 f,
                 "deflection not small: max |theta| = {max_rotation:.3} rad, max |dr|/L = \
-                 {max_displacement_over_length:.3}; linear theory needs both << 1"
+                 {max_displacement_over_length:.3}; linear theory needs both << 1; [elasticity] theory = \
+                 \"nonlinear\" solves the case"
             ),
             Warning::NotSlender { log_lambda_over_a } => write!(
                 f,
@@ -47,6 +51,7 @@ impl fmt::Display for Warning {
                  it neglects the shielding of each turn by its neighbours and overestimates axial-flow \
                  extension several-fold (Table I); use model = \"sbt\""
             ),
+            Warning::Nonlinear(w) => write!(f, "{w}"),
         }
     }
 }

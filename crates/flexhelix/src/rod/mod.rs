@@ -40,8 +40,16 @@ pub struct RodState {
 
 /// A solved rod, whatever its theory: the state along s, the tip, sampling.
 pub trait Deformation: std::fmt::Debug + Send + Sync {
-    /// The rest shape.
-    fn rest(&self) -> &Helix;
+    /// The rest centreline r0(s), m.
+    fn rest_position(&self, s: f64) -> Vec3;
+    /// The rest helix, or None for another rest shape (a straight rod).
+    fn rest_helix(&self) -> Option<&Helix>;
+    /// The distributed loads (K, N) in lab components at s, when the theory evaluates them on the
+    /// deformed configuration; None when they are the problem's [`crate::Loading`] on the rest
+    /// shape (the linear theory).
+    fn load_density(&self, _s: f64) -> Option<(Vec3, Vec3)> {
+        None
+    }
     /// Contour length L.
     fn length(&self) -> f64;
     /// State at arc length s (clamped to [0, L]).

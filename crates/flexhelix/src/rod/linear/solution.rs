@@ -181,8 +181,11 @@ impl RodSolution {
 }
 
 impl crate::rod::Deformation for RodSolution {
-    fn rest(&self) -> &Helix {
-        &self.helix
+    fn rest_position(&self, s: f64) -> Vec3 {
+        self.helix.position(s)
+    }
+    fn rest_helix(&self) -> Option<&Helix> {
+        Some(&self.helix)
     }
     fn length(&self) -> f64 {
         self.helix.length()

@@ -227,17 +227,7 @@ impl LocalLoad for FieldTorque {
     }
 }
 
-/// Where the dead end force acts.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum LineOfAction {
-    /// At the tip r(L): no end moment.
-    Tip,
-    /// Through the point p of the undeformed helix axis at the deformed tip's height,
-    /// p = c + z (z.(r(L) - c)): end moment (p - r(L)) x F (linear limit Eq. 23).
-    Axis,
-    /// Through the fixed lab point p: end moment (p - r(L)) x F.
-    Point(Vec3),
-}
+pub use crate::loads::LineOfAction;
 
 /// Dead loads at the free end s = L: a force along a line of action and a couple.
 #[derive(Debug, Clone, Copy, PartialEq)]

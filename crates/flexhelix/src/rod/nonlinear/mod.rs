@@ -22,10 +22,12 @@
 pub mod collocation;
 pub mod contact;
 pub mod continuation;
+mod deformation;
 pub mod elliptic;
 pub mod gauss;
 pub mod hydro;
 mod linalg;
+mod linearised;
 pub mod loads;
 pub mod rest;
 pub mod rotation;
