@@ -10,6 +10,7 @@ mod case;
 mod error;
 mod parse;
 mod polyline;
+pub mod profile;
 pub mod report;
 pub mod run;
 pub mod schema;

@@ -71,40 +71,7 @@ pub fn summary(case: &Case, p: &Problem, r: &SolveReport) -> String {
 /// The `--profile` CSV: s and, in lab components, K, N, F, M, theta, dr (plus K in frame components).
 /// With slender-body loads the rows are the segment midpoints (K per segment) and the two ends.
 pub fn profile_csv(sol: &Solution, samples: usize) -> anyhow::Result<Vec<u8>> {
-    let h = sol.rod.helix();
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["s_m".to_string()];
-    for (name, unit, axes) in [
-        ("K", "N_per_m", ["x", "y", "z"]),
-        ("K", "N_per_m", ["n", "b", "t"]),
-        ("N", "N", ["x", "y", "z"]),
-        ("F", "N", ["x", "y", "z"]),
-        ("M", "N_m", ["x", "y", "z"]),
-        ("theta", "rad", ["x", "y", "z"]),
-        ("dr", "m", ["x", "y", "z"]),
-    ] {
-        header.extend(axes.iter().map(|a| format!("{name}{a}_{unit}")));
-    }
-    w.write_record(&header)?;
-    let l = h.length();
-    let points: Vec<f64> = match sol.segments {
-        Some(n) => {
-            std::iter::once(0.0).chain((0..n).map(|k| l * (k as f64 + 0.5) / n as f64)).chain([l]).collect()
-        }
-        None => (0..=samples).map(|i| l * i as f64 / samples as f64).collect(),
-    };
-    for s in points {
-        let st = sol.rod.state(s);
-        let k = sol.loading.force_density_lab(h, s);
-        let kf = st.frame.to_frame(k);
-        let n = sol.loading.torque_density_lab(h, s);
-        let mut row = vec![s];
-        for v in [k, kf, n, st.force, st.moment, st.rotation, st.displacement] {
-            row.extend(v);
-        }
-        w.write_record(row.iter().map(|x| format!("{x:e}")))?;
-    }
-    w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
+    flexhelix_case::profile::profile_csv(sol, samples).map_err(|e| anyhow::anyhow!("csv: {e}"))
 }
 
 /// One line with the load and its units.
