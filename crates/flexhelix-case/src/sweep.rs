@@ -217,11 +217,45 @@ pub fn parse_sweep(text: &str, dir: &Path) -> Result<Sweep, Error> {
         (None, None) => false,
     };
 
-    let mut keys: Vec<SweptKey> = Vec::new();
+    let mut entries = Vec::new();
     for (dotted, path, _) in sweep_entries(text)? {
         if dotted == "zip" {
             continue;
         }
+        let mut v = sweep_table.get(&path[0]);
+        for p in &path[1..] {
+            v = v.and_then(|t| t.get(p));
+        }
+        let v = v.ok_or_else(|| user(format!("[sweep] `{dotted}`: internal error, key not found")))?;
+        entries.push((dotted, v.clone()));
+    }
+    let base = SweepBase { base, base_path, base_dir, text: base_text, table: base_table };
+    sweep_of(base, entries, zip)
+}
+
+/// The base case of a sweep that is not read from a sweep file (e.g. the Python bindings).
+#[derive(Debug, Clone)]
+pub struct SweepBase {
+    /// What the summary calls the base (the path as given, or a name).
+    pub base: String,
+    /// The base case file, or `base_dir` for a case that is not a file.
+    pub base_path: PathBuf,
+    /// Directory against which the cases' relative paths are resolved.
+    pub base_dir: PathBuf,
+    /// The base's TOML text (fingerprinted).
+    pub text: String,
+    pub table: toml::Table,
+}
+
+/// A sweep of `base` over `entries` (dotted case key, list of values or range table, in loop
+/// order: the first key outermost), checked as [`parse_sweep`] checks a file's `[sweep]`.
+///
+/// # Errors
+/// [`Error::Invalid`] naming the key, the value and what is allowed.
+pub fn sweep_of(base: SweepBase, entries: Vec<(String, toml::Value)>, zip: bool) -> Result<Sweep, Error> {
+    let SweepBase { base, base_path, base_dir, text: base_text, table: base_table } = base;
+    let mut keys: Vec<SweptKey> = Vec::new();
+    for (dotted, v) in entries {
         let Some(ck) = CASE_KEYS.iter().find(|k| k.key == dotted) else {
             return Err(user(format!(
                 "[sweep] unknown key `{dotted}`; swept keys are case-file keys `table.key` (docs/case-file.md): {}",
@@ -231,12 +265,7 @@ pub fn parse_sweep(text: &str, dir: &Path) -> Result<Sweep, Error> {
         if keys.iter().any(|k| k.key == dotted) {
             return Err(user(format!("[sweep] `{dotted}` is swept twice")));
         }
-        let mut v = sweep_table.get(&path[0]);
-        for p in &path[1..] {
-            v = v.and_then(|t| t.get(p));
-        }
-        let v = v.ok_or_else(|| user(format!("[sweep] `{dotted}`: internal error, key not found")))?;
-        let values = parse_values(ck, v)?;
+        let values = parse_values(ck, &v)?;
         keys.push(SweptKey { key: dotted, values });
     }
     if keys.is_empty() {
