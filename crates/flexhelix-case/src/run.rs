@@ -70,6 +70,14 @@ pub fn solve(case: &Case) -> Result<Solved, Error> {
 /// # Errors
 /// As [`solve`].
 pub fn resistance(case: &Case) -> Result<ResistanceReport, Error> {
+    resistance_about(case, [0.0; 3])
+}
+
+/// [`resistance`] with the torque about the point `about` (m).
+///
+/// # Errors
+/// As [`solve`].
+pub fn resistance_about(case: &Case, about: [f64; 3]) -> Result<ResistanceReport, Error> {
     let eta = case.viscosity.ok_or_else(|| {
         Error::Invalid(
             "fluid.viscosity is required for the resistance matrix; add [fluid] viscosity = \"1 mPa s\" or similar"
@@ -79,7 +87,6 @@ pub fn resistance(case: &Case) -> Result<ResistanceReport, Error> {
     let (shape, a) = build::shape(case).map_err(Error::Invalid)?;
     let h = &case.hydrodynamics;
     let model = Model::Sbt { segments: h.segments, collocation: h.collocation };
-    let about = [0.0; 3];
     let r = model.resistance_matrix(&shape, a, eta, h.rft_lambda, about).map_err(|e| {
         Error::Invalid(match e {
             flexhelix::hydro::HydroError::Sbt(e) => sbt_error(case, &e),
