@@ -15,6 +15,7 @@ pub mod report;
 pub mod run;
 pub mod schema;
 pub mod sweep;
+mod table;
 
 pub use build::{helix, model, problem, problem_error, sbt_error, shape};
 pub use case::{Case, Elasticity, FieldKind, Filament, HelixExtent, Hydrodynamics, Load};
@@ -23,6 +24,7 @@ pub use parse::{parse_case, parse_case_table, parse_case_with};
 pub use polyline::{parse_polyline, read_polyline};
 pub use run::{Error, Solved};
 pub use schema::{CASE_KEYS, CaseKey, LOAD_KINDS, SHAPES, TABLES, ValueKind, case_reference};
+pub use table::case_table;
 
 use std::path::Path;
 
