@@ -44,29 +44,31 @@ def test_threaded_resistance_and_sweeps() -> None:
         assert a.equals(b)
 
 
-def test_the_gil_is_released_during_a_solve() -> None:
-    # A Python thread ticks every millisecond while the main thread runs slender-body solves. With
-    # the GIL held inside a solve it could tick at most about once per call; released, it ticks
-    # all along.
-    case = flexhelix.load_case(ROOT / "cases" / "open-coil-rotation-sbt.toml")
-    case["hydrodynamics"]["segments"] = 400
-    ticks: List[int] = [0]
+def test_the_gil_is_released_during_a_computation() -> None:
+    # A Python thread ticks every millisecond while the main thread is inside one long call into
+    # the core (60 slender-body cases of a sweep). With the GIL held it could not tick at all
+    # until the call returned.
+    from flexhelix import _core
+
+    base = str(ROOT / "cases" / "open-coil-rotation-sbt.toml")
+    sweep = _core.Sweep(base, [("filament.pitch", [1e-6 + 1e-8 * i for i in range(60)])], False, None)
+    stamps: List[float] = []
     stop = threading.Event()
 
-    def count() -> None:
+    def tick() -> None:
         while not stop.is_set():
-            ticks[0] += 1
+            stamps.append(time.perf_counter())
             time.sleep(0.001)
 
-    flexhelix.solve(case)  # warm up
-    t = threading.Thread(target=count)
+    t = threading.Thread(target=tick)
     t.start()
-    before, calls = ticks[0], 0
+    time.sleep(0.01)
     t0 = time.perf_counter()
-    while time.perf_counter() - t0 < 0.5:
-        flexhelix.solve(case)
-        calls += 1
-    during = ticks[0] - before
+    rows = sweep.run(list(range(60)))
+    t1 = time.perf_counter()
     stop.set()
     t.join()
-    assert during > 3 * calls, f"the ticking thread advanced {during} times during {calls} solves"
+    assert all(r[3] == "" for r in rows)
+    inside = [s for s in stamps if t0 + 0.002 < s < t1 - 0.002]
+    assert t1 - t0 > 0.05, f"the call took {t1 - t0:.3f} s: too short to tell"
+    assert len(inside) > 10, f"{len(inside)} ticks during a {t1 - t0:.3f} s call"
