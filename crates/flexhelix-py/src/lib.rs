@@ -176,6 +176,16 @@ fn argument_names(message: String) -> String {
     .fold(message, |m, (from, to)| m.replace(from, to))
 }
 
+/// A `CaseError` about `resistance_matrix`'s case, naming its arguments.
+fn argument_error(message: String) -> PyErr {
+    let m = argument_names(message);
+    let key = ["centreline", "filament_radius", "viscosity", "segments", "collocation", "closed"]
+        .iter()
+        .find(|k| m.contains(*k))
+        .map(|k| k.to_string());
+    errors::case(m, key)
+}
+
 /// The 6 x 6 slender-body resistance matrix of a polyline through `points` (m), torque about
 /// `about`: the case `flexhelix resistance` reads for a polyline file of the same points.
 #[pyfunction]
@@ -247,29 +257,11 @@ fn resistance_matrix<'py>(
         for p in &pts {
             csv.push_str(&format!("{:e},{:e},{:e}\n", p[0], p[1], p[2]));
         }
-        let c =
-            flexhelix_case::parse_case_with(&text, Path::new("."), &|_| Ok(csv.clone())).map_err(|e| {
-                let e = e.without_location();
-                let key = Some("centreline".to_string()).filter(|_| e.to_string().contains("polyline"));
-                let m = argument_names(e.to_string());
-                let key = key.or_else(|| {
-                    ["filament_radius", "viscosity", "segments", "collocation"]
-                        .iter()
-                        .find(|k| m.contains(*k))
-                        .map(|k| k.to_string())
-                });
-                errors::case(m, key)
-            })?;
+        let c = flexhelix_case::parse_case_with(&text, Path::new("."), &|_| Ok(csv.clone()))
+            .map_err(|e| argument_error(e.without_location().to_string()))?;
         let r = flexhelix_case::run::resistance_about(&c, about).map_err(|e| match e {
             flexhelix_case::Error::Internal(m) => errors::internal(m),
-            e => {
-                let m = argument_names(e.to_string());
-                let key = ["centreline", "filament_radius", "viscosity", "segments", "collocation"]
-                    .iter()
-                    .find(|k| m.contains(*k))
-                    .map(|k| k.to_string());
-                errors::case(m, key)
-            }
+            e => argument_error(e.to_string()),
         })?;
         Ok(r.resistance_matrix)
     })?;
