@@ -25,9 +25,9 @@ pub fn profile_columns() -> Vec<String> {
 /// the segment midpoints (K per segment) and the two ends. Each row has
 /// `profile_columns().len()` values.
 pub fn profile_rows(sol: &Solution, samples: usize) -> Vec<Vec<f64>> {
-    let h = sol.rod.helix();
+    let h = sol.rod.rest();
     let l = h.length();
-    let points: Vec<f64> = match sol.segments {
+    let points: Vec<f64> = match sol.resolution.segments() {
         Some(n) => {
             std::iter::once(0.0).chain((0..n).map(|k| l * (k as f64 + 0.5) / n as f64)).chain([l]).collect()
         }

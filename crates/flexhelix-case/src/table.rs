@@ -2,6 +2,7 @@
 //! the choices, defaults filled in. Parsing the table again gives the same case, bit for bit.
 
 use crate::case::{Case, FieldKind, Filament, HelixExtent, Load};
+use flexhelix::hydro::keller_rubinow::Ends;
 use std::path::Path;
 use toml::{Table, Value};
 
@@ -108,6 +109,21 @@ pub fn case_table(case: &Case, raw: &Table, base_dir: &Path) -> Table {
         hydro.insert("zeta_perp".into(), float(perp));
         hydro.insert("zeta_par".into(), float(par));
     }
+    // Keller-Rubinow; no `cap_length` when the case has the default caps (5 a).
+    match h.ends {
+        Some(Ends::Spheroid) => hydro.insert("ends".into(), string("spheroid")),
+        Some(Ends::Cap { length }) => {
+            hydro.insert("cap_length".into(), float(length));
+            hydro.insert("ends".into(), string("cap"))
+        }
+        None => hydro.insert("ends".into(), string("cap")),
+    };
+    for (key, n) in [("panels", h.panels), ("order", h.order)] {
+        if let Some(n) = n {
+            hydro.insert(key.into(), Value::Integer(i64::try_from(n).unwrap_or(i64::MAX)));
+        }
+    }
+    hydro.insert("tolerance".into(), float(h.tolerance));
 
     let mut t = Table::new();
     t.insert("filament".into(), Value::Table(filament));
@@ -145,6 +161,26 @@ mod tests {
             n += 1;
         }
         assert!(n >= 10);
+    }
+
+    #[test]
+    fn keller_rubinow_keys_round_trip() {
+        let base = "[filament]\nshape = \"helix\"\nradius = \"0.2 um\"\npitch = \"2 um\"\nturns = 3\n\
+                    filament_radius = \"10 nm\"\n[elasticity]\nbending_stiffness = 1e-24\n[fluid]\n\
+                    viscosity = \"1 mPa s\"\n[load]\nkind = \"rotation\"\nangular_velocity = \"100 rad/s\"\n\
+                    [hydrodynamics]\nmodel = \"keller-rubinow\"\n";
+        for extra in [
+            "",
+            "ends = \"spheroid\"\n",
+            "cap_length = \"30 nm\"\npanels = 12\norder = 10\ntolerance = 1e-6\n",
+        ] {
+            let text = format!("{base}{extra}");
+            let raw: Table = toml::from_str(&text).unwrap();
+            let case = crate::parse_case(&text, Path::new(".")).unwrap();
+            let table = case_table(&case, &raw, Path::new("."));
+            let again = parse_case_table(&table, Path::new("/nonexistent")).unwrap();
+            assert_eq!(again, case, "{extra}");
+        }
     }
 
     #[test]

@@ -36,11 +36,25 @@ pub fn summary(case: &Case, p: &Problem, r: &SolveReport) -> String {
     );
     let _ = writeln!(s, "load       {}", describe(&case.load));
     if case.load.is_hydrodynamic() {
-        match (r.segments, &r.collocation) {
-            (Some(n), Some(c)) => {
+        match (r.segments, &r.collocation, &r.keller_rubinow) {
+            (Some(n), Some(c), _) => {
                 let _ = writeln!(
                     s,
                     "model      sbt, {n} segments, {c} collocation (f uses RFT rft_lambda = {})",
+                    r.rft_lambda
+                );
+            }
+            (_, _, Some(k)) => {
+                let ends = match k.cap_length {
+                    Some(l) => format!("caps of {}", si(l, "m")),
+                    None => "spheroidal ends".into(),
+                };
+                let _ = writeln!(
+                    s,
+                    "model      keller-rubinow, {} panels x {} nodes, {ends}, tolerance {} (f uses RFT rft_lambda = {})",
+                    k.panels,
+                    k.order,
+                    sig(k.tolerance),
                     r.rft_lambda
                 );
             }

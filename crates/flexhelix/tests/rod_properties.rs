@@ -1,9 +1,7 @@
 //! Identities the linear rod must satisfy whatever the closed forms say.
 
 use flexhelix::numerics::vec3::{Vec3, dot, norm, scale, sub};
-use flexhelix::{
-    Basis, Distributed, EndLoad, Helix, LineOfAction, LinearRod, LoadCase, Loading, Model, Problem, RftLambda,
-};
+use flexhelix::{Basis, Distributed, EndLoad, Helix, LineOfAction, LinearRod, LoadCase, Loading, Problem};
 use std::f64::consts::PI;
 
 /// Composite Gauss-Legendre (10 points on each of n panels) of g over [0, L].
@@ -64,13 +62,7 @@ fn linearity() {
         EndLoad { force: [0.0, 1e-13, 1e-12], line_of_action: LineOfAction::Axis, moment: [1e-19, 0.0, 0.0] };
     let s1 = rod.solve(&h, &Loading::new().with_force_density(k1.clone())).unwrap();
     let s2 = rod.solve(&h, &Loading::new().with_force_density(k2.clone()).with_end_load(end)).unwrap();
-    let scaled = |d: &Distributed, c: f64| match &d.profile {
-        flexhelix::Profile::Constant(v) => Distributed::constant(d.basis, scale(c, *v)),
-        flexhelix::Profile::Piecewise(v) => {
-            Distributed::piecewise(d.basis, v.iter().map(|x| scale(c, *x)).collect())
-        }
-        flexhelix::Profile::Function(_) => unreachable!(),
-    };
+    let scaled = |d: &Distributed, c: f64| d.scaled(c);
     let end3 = EndLoad { force: scale(-0.5, end.force), moment: scale(-0.5, end.moment), ..end };
     let both = Loading::new()
         .with_force_density(scaled(&k1, 3.0))
@@ -94,14 +86,12 @@ fn linearity() {
 }
 
 fn problem(pitch: f64, load: LoadCase, twist_ratio: f64) -> Problem {
-    Problem {
-        helix: Helix::with_turns(0.22e-6, pitch, 3.6, 0.01e-6).unwrap(),
-        rod: LinearRod::new(1e-24, twist_ratio * 1e-24).unwrap(),
-        viscosity: Some(1e-3),
+    Problem::new(
+        Helix::with_turns(0.22e-6, pitch, 3.6, 0.01e-6).unwrap(),
+        LinearRod::new(1e-24, twist_ratio * 1e-24).unwrap(),
         load,
-        model: Model::Rft,
-        rft_lambda: RftLambda::Turn,
-    }
+    )
+    .with_viscosity(1e-3)
 }
 
 #[test]

@@ -104,14 +104,7 @@ impl FigureF {
         let r = NORMAL.radius;
         let helix = Helix::new(r, 2.0 * PI * r / alpha.tan(), FIG_L_OVER_R * r, 1e-3 * r)
             .with_context(|| format!("internal error: helix at alpha = {alpha}"))?;
-        Ok(Problem {
-            helix,
-            rod: LinearRod::isotropic(A_REF)?,
-            viscosity: Some(VISCOSITY),
-            load: self.load(),
-            model: Model::Rft,
-            rft_lambda: RftLambda::Turn,
-        })
+        Ok(Problem::new(helix, LinearRod::isotropic(A_REF)?, self.load()).with_viscosity(VISCOSITY))
     }
 
     /// f from the rod solver (all orders in R/L).
@@ -169,15 +162,7 @@ impl SbtForces {
     }
     /// The same forces times `k` (linearity in the load).
     pub(crate) fn scaled(&self, k: f64) -> Self {
-        let profile = match &self.density.profile {
-            Profile::Constant(v) => Profile::Constant(scale(k, *v)),
-            Profile::Piecewise(v) => Profile::Piecewise(v.iter().map(|x| scale(k, *x)).collect()),
-            Profile::Function(f) => {
-                let f = f.clone();
-                Profile::Function(std::sync::Arc::new(move |s| scale(k, f(s))))
-            }
-        };
-        SbtForces { density: Distributed { basis: self.density.basis, profile }, ..self.clone() }
+        SbtForces { density: self.density.scaled(k), ..self.clone() }
     }
     /// dz(L) of `problem` under these force densities.
     pub fn dz(&self, problem: &Problem) -> anyhow::Result<f64> {

@@ -11,12 +11,13 @@ pub use warnings::Warning;
 
 use crate::field::field_torque;
 use crate::geometry::Helix;
+use crate::hydro::keller_rubinow::KrError;
 use crate::hydro::rft::{Rft, RftError, RftLambda};
 use crate::hydro::sbt::SbtError;
-use crate::hydro::{HydroError, Model};
+use crate::hydro::{HydroError, Model, Resolution};
 use crate::loads::{Distributed, EndLoad, Loading, uniform_force};
 use crate::numerics::vec3::{Vec3, ZERO, add, cross, norm, scale, sub};
-use crate::rod::{LinearRod, RodError, RodSolution};
+use crate::rod::{Deformation, LinearRod, RodError};
 
 /// A complete linear problem: build it with [`Problem::new`] and the `with_*` methods, or with
 /// struct update syntax from another problem. [`Problem::solve`] checks it as a whole.
@@ -58,6 +59,8 @@ pub enum ProblemError {
     Rod(#[from] RodError),
     #[error("slender-body theory: {0}")]
     Sbt(#[from] SbtError),
+    #[error("Keller-Rubinow slender-body theory: {0}")]
+    KellerRubinow(#[from] KrError),
     #[error(
         "the helix is {length_over_radius:.3e} radii long (L = {length:e} m, R = {radius:e} m); at most \
          {MAX_LENGTH_OVER_RADIUS:e} are supported, since the rod solve takes time and memory \
@@ -83,6 +86,7 @@ impl From<HydroError> for ProblemError {
         match e {
             HydroError::Rft(e) => ProblemError::Rft(e),
             HydroError::Sbt(e) => ProblemError::Sbt(e),
+            HydroError::KellerRubinow(e) => ProblemError::KellerRubinow(e),
         }
     }
 }
@@ -199,7 +203,7 @@ impl Problem {
     fn rft(&self) -> Result<Rft, ProblemError> {
         let viscosity = match self.model {
             Model::RftCoefficients { .. } => self.viscosity,
-            Model::Rft | Model::Sbt { .. } => Some(self.viscosity()?),
+            Model::Rft | Model::Sbt { .. } | Model::KellerRubinow { .. } => Some(self.viscosity()?),
         };
         Ok(self.model.rft(viscosity, &self.helix, self.rft_lambda)?)
     }
@@ -211,9 +215,14 @@ impl Problem {
     /// Inputs the rod cannot take together ([`ProblemError::StiffnessRatio`],
     /// [`ProblemError::TooLong`]), the loads' errors, and results that overflow.
     pub fn solve_with(&self, hydro: Option<Distributed>) -> Result<Solution, ProblemError> {
+        self.solve_loaded(hydro.map(|k| Loading::new().with_force_density(k)))
+    }
+
+    /// [`Problem::solve_with`] for a whole hydrodynamic loading (force and torque densities).
+    fn solve_loaded(&self, hydro: Option<Loading>) -> Result<Solution, ProblemError> {
         self.check_inputs()?;
         let loading = match (hydro, self.load.is_hydrodynamic()) {
-            (Some(k), true) => Loading::new().with_force_density(k),
+            (Some(k), true) => k,
             _ => self.loading()?,
         };
         // Points (plus one) at which the deflection is checked for the LargeDeflection warning;
@@ -281,9 +290,9 @@ impl Problem {
             hydrodynamic_force,
             hydrodynamic_torque,
             zeta_par,
-            segments: None,
+            resolution: Resolution::Local,
             warnings,
-            rod,
+            rod: Box::new(rod),
             loading,
         })
     }
@@ -294,16 +303,19 @@ impl Problem {
     /// As [`Problem::solve_with`], and the hydrodynamic model's errors.
     pub fn solve(&self) -> Result<Solution, ProblemError> {
         match (self.model, self.load.rigid_motion()) {
-            (Model::Sbt { .. }, Some(motion)) => {
+            (Model::Sbt { .. } | Model::KellerRubinow { .. }, Some(motion)) => {
                 self.check_inputs()?;
                 let fd = self.model.force_density(&self.helix, self.viscosity()?, self.rft_lambda, motion)?;
-                let mut sol = self.solve_with(Some(fd.density))?;
-                sol.segments = fd.segments;
+                let mut loading = Loading::new().with_force_density(fd.density);
+                if let Some(n) = fd.torque_density {
+                    loading = loading.with_torque_density(n);
+                }
+                let mut sol = self.solve_loaded(Some(loading))?;
+                sol.resolution = fd.resolution;
                 Ok(sol)
             }
-            (Model::Rft | Model::RftCoefficients { .. }, _) | (Model::Sbt { .. }, None) => {
-                self.solve_with(None)
-            }
+            (Model::Rft | Model::RftCoefficients { .. }, _)
+            | (Model::Sbt { .. } | Model::KellerRubinow { .. }, None) => self.solve_with(None),
         }
     }
 }
@@ -311,8 +323,8 @@ impl Problem {
 /// Total distributed force Int K ds and torque about the origin Int (r x K + N) ds, read off
 /// the exact rod solution by global equilibrium: F(0) = F(L) + Int K, and
 /// M(0) + r(0) x F(0) = Int (r x K + N) + r(L) x F(L) + M(L).
-pub fn distributed_totals(rod: &RodSolution, loading: &Loading) -> (Vec3, Vec3) {
-    let h = rod.helix();
+pub fn distributed_totals(rod: &dyn Deformation, loading: &Loading) -> (Vec3, Vec3) {
+    let h = rod.rest();
     let base = rod.state(0.0);
     let (f_end, m_end) = loading.end.at_tip(h);
     let force = sub(base.force, f_end);
@@ -330,14 +342,12 @@ mod tests {
     use approx::assert_relative_eq;
 
     fn normal(pitch: f64) -> Problem {
-        Problem {
-            helix: Helix::with_turns(0.22e-6, pitch, 4.0, 0.01e-6).unwrap(),
-            rod: LinearRod::isotropic(1e-24).unwrap(),
-            viscosity: Some(1e-3),
-            load: LoadCase::Rotation { angular_velocity: 2.0 * std::f64::consts::PI * 100.0 },
-            model: Model::Rft,
-            rft_lambda: RftLambda::Turn,
-        }
+        Problem::new(
+            Helix::with_turns(0.22e-6, pitch, 4.0, 0.01e-6).unwrap(),
+            LinearRod::isotropic(1e-24).unwrap(),
+            LoadCase::Rotation { angular_velocity: 2.0 * std::f64::consts::PI * 100.0 },
+        )
+        .with_viscosity(1e-3)
     }
 
     #[test]
@@ -384,18 +394,11 @@ mod tests {
     #[test]
     fn overflowing_results_are_an_error_not_nan() {
         // Found by fuzzing: chi_a E^2 = 5e97 N on A = 1e-240 N m^2 overflowed to NaN.
-        let p = Problem {
-            helix: Helix::with_turns(0.52e-6, 2.4e-6, 4.0, 0.01e-6).unwrap(),
-            rod: LinearRod::isotropic(1e-240).unwrap(),
-            viscosity: None,
-            load: LoadCase::Field {
-                field: 1e61,
-                susceptibility_anisotropy: 5e-25,
-                direction: [0.0, 0.0, 1.0],
-            },
-            model: Model::Rft,
-            rft_lambda: RftLambda::Turn,
-        };
+        let p = Problem::new(
+            Helix::with_turns(0.52e-6, 2.4e-6, 4.0, 0.01e-6).unwrap(),
+            LinearRod::isotropic(1e-240).unwrap(),
+            LoadCase::Field { field: 1e61, susceptibility_anisotropy: 5e-25, direction: [0.0, 0.0, 1.0] },
+        );
         let e = p.solve().unwrap_err();
         assert!(matches!(e, ProblemError::NonFiniteResult { .. }), "{e}");
         assert!(e.to_string().contains("not finite") && e.to_string().contains("stiffness"), "{e}");

@@ -5,10 +5,11 @@
 //! layer, the totals and the profile read only that.
 
 pub mod linear;
+pub mod nonlinear;
 
 pub use linear::{LinearRod, RodSolution};
 
-use crate::geometry::Frame;
+use crate::geometry::{Frame, Helix};
 use crate::loads::LoadError;
 use crate::numerics::vec3::Vec3;
 
@@ -39,6 +40,8 @@ pub struct RodState {
 
 /// A solved rod, whatever its theory: the state along s, the tip, sampling.
 pub trait Deformation: std::fmt::Debug + Send + Sync {
+    /// The rest shape.
+    fn rest(&self) -> &Helix;
     /// Contour length L.
     fn length(&self) -> f64;
     /// State at arc length s (clamped to [0, L]).

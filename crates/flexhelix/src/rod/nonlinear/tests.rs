@@ -1,0 +1,76 @@
+//! Unit tests of the assembled solver (the integration tests are tests/nonlinear_*.rs).
+
+use super::*;
+use crate::geometry::Helix;
+
+#[test]
+fn zero_load_gives_the_rest_state() {
+    let h = Helix::with_turns(0.22e-6, 2.4e-6, 2.0, 0.01e-6).unwrap();
+    let rest = RestShape::helix(h);
+    let rod = NonlinearRod::new(1e-24, 0.8e-24).unwrap();
+    let sol = rod.solve(&rest, &LoadSet::new(), 0.0).unwrap();
+    assert!(sol.dz().abs() < 1e-20);
+    assert!(sol.tip_summary().rotation_angle < 1e-12);
+}
+
+#[test]
+fn small_end_force_matches_the_linear_rod() {
+    use crate::loads::{EndLoad as LinEnd, LineOfAction as LinLoa, Loading};
+    let h = Helix::with_turns(0.22e-6, 2.4e-6, 2.0, 0.01e-6).unwrap();
+    let rest = RestShape::helix(h);
+    let (a, c) = (1e-24, 0.8e-24);
+    let rod = NonlinearRod::new(a, c).unwrap();
+    let f = [0.0, 0.0, 1e-14];
+    let loads = LoadSet::new().with_end(EndLoad::tip_force(f));
+    let lin = crate::rod::LinearRod::new(a, c)
+        .unwrap()
+        .solve(
+            &h,
+            &Loading::new().with_end_load(LinEnd { force: f, line_of_action: LinLoa::Tip, moment: [0.0; 3] }),
+        )
+        .unwrap();
+    let sol = rod.solve(&rest, &loads, 1.0).unwrap();
+    let own = rod.linear_tip_displacement(&rest, &loads, 1.0).unwrap();
+    // The linear theory of this discretisation is the exact linear solver's.
+    assert!((own[2] / lin.dz() - 1.0).abs() < 1e-9);
+    // A tip force off the axis turns the helix: dz has a 7 % correction at dz/L = 1e-3, linear in the load.
+    assert!((sol.dz() / lin.dz() - 1.0).abs() < 0.08);
+    let r1 = rod.solve(&rest, &loads, 0.1).unwrap().dz() / (0.1 * lin.dz()) - 1.0;
+    let r2 = rod.solve(&rest, &loads, 0.05).unwrap().dz() / (0.05 * lin.dz()) - 1.0;
+    assert!((r1 / r2 - 2.0).abs() < 0.05, "{r1} {r2}");
+}
+
+/// The determinant sign of the collocation Jacobian and the parity of the shooting-matrix
+/// eigenvalue count agree along the Euler column (two ways of seeing singularity).
+#[test]
+fn determinant_sign_and_eigenvalue_count_agree() {
+    use super::collocation::{Extra, Linearisation, State};
+    let rest = RestShape::straight(1e-5, 5e-8).unwrap();
+    let rod = NonlinearRod::new(1e-24, 0.7e-24).unwrap();
+    let loads = LoadSet::new().with_end(EndLoad::tip_force([0.0, 0.0, -1.0]));
+    let setup = rod.setup(&rest, &loads);
+    let mesh = rod.initial_mesh(&setup).unwrap();
+    let pc = std::f64::consts::PI.powi(2) * 1e-24 / (4.0 * 1e-10);
+    let mut product = None;
+    let mut counts = Vec::new();
+    for f in [0.3, 0.9, 1.1, 3.0, 8.5, 9.5, 12.0] {
+        let mut st = State::rest(&setup.model, &mesh);
+        st.lambda = f * pc;
+        for y in st.joints.iter_mut().chain(st.stages.iter_mut()) {
+            y[9] = -f * pc / setup.model.units.force;
+        }
+        let extra = Extra { k_nonlocal: None, loads: &[], jacobian_at_zero_load: false };
+        let lin = Linearisation::new(&setup.model, &mesh, &st, &extra).unwrap();
+        assert!(lin.residual < 1e-12, "the compressed straight column is an equilibrium");
+        let (count, _) = lin.shooting_count().unwrap();
+        let parity = if count % 2 == 0 { 1.0 } else { -1.0 };
+        let p = lin.det_sign * parity;
+        assert!(product.is_none_or(|q| q == p), "det sign x parity changed at {f} P_c");
+        product = Some(p);
+        counts.push(count);
+    }
+    // Two eigenvalues cross at P_c and two more at 9 P_c (the second Euler mode).
+    assert_eq!(counts[1].abs_diff(counts[2]), 2, "{counts:?}");
+    assert_eq!(counts[4].abs_diff(counts[5]), 2, "{counts:?}");
+    assert_eq!(counts[0], counts[1]);
+}
