@@ -119,42 +119,7 @@ pub fn summary(case: &Case, r: &SolveReport) -> String {
 /// are the segment midpoints (K per segment) and the two ends. For the nonlinear theory theta is
 /// the rotation vector of the rest frame to the deformed one and K, N act on the deformed shape.
 pub fn profile_csv(sol: &Solution, samples: usize) -> anyhow::Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["s_m".to_string()];
-    for (name, unit, axes) in [
-        ("K", "N_per_m", ["x", "y", "z"]),
-        ("K", "N_per_m", ["n", "b", "t"]),
-        ("N", "N", ["x", "y", "z"]),
-        ("F", "N", ["x", "y", "z"]),
-        ("M", "N_m", ["x", "y", "z"]),
-        ("theta", "rad", ["x", "y", "z"]),
-        ("dr", "m", ["x", "y", "z"]),
-        ("", "m", ["x", "y", "z"]),
-        ("", "m", ["x0", "y0", "z0"]),
-    ] {
-        header.extend(axes.iter().map(|a| format!("{name}{a}_{unit}")));
-    }
-    w.write_record(&header)?;
-    let l = sol.rod.length();
-    let points: Vec<f64> = match sol.resolution.segments() {
-        Some(n) => {
-            std::iter::once(0.0).chain((0..n).map(|k| l * (k as f64 + 0.5) / n as f64)).chain([l]).collect()
-        }
-        None => (0..=samples).map(|i| l * i as f64 / samples as f64).collect(),
-    };
-    for s in points {
-        let st = sol.rod.state(s);
-        let (k, n) = sol.load_density(s);
-        let kf = st.frame.to_frame(k);
-        let r0 = sol.rod.rest_position(s);
-        let r = flexhelix::numerics::vec3::add(r0, st.displacement);
-        let mut row = vec![s];
-        for v in [k, kf, n, st.force, st.moment, st.rotation, st.displacement, r, r0] {
-            row.extend(v);
-        }
-        w.write_record(row.iter().map(|x| format!("{x:e}")))?;
-    }
-    w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
+    flexhelix_case::profile::profile_csv(sol, samples).map_err(|e| anyhow::anyhow!("csv: {e}"))
 }
 
 /// One line with the load and its units.
