@@ -236,70 +236,92 @@ pub fn force_rows(
     Ok(rows)
 }
 
+/// The caption of an f(alpha) figure (report.md; not drawn in the image).
+pub(crate) fn f_caption(fig: FigureF) -> String {
+    format!(
+        "{}: {} against the pitch angle alpha at L/R = {}; solid: the rod solver (all orders in R/L), \
+         dotted: leading order in R/L, {}.",
+        fig.caption(),
+        fig.symbol(),
+        FIG_L_OVER_R,
+        fig.leading_text()
+    )
+}
+
 pub(crate) fn f_chart(curve: &FCurve) -> Chart {
     let fig = curve.figure;
     let series = vec![
-        Series {
-            name: "exact (all orders in R/L)".into(),
-            points: curve.rows.iter().map(|r| (r[0], r[1])).collect(),
-            style: LineStyle::Solid,
-            color: PALETTE[0],
-        },
-        Series {
-            name: format!("leading order in R/L: {}", fig.leading_text()),
-            points: curve.rows.iter().map(|r| (r[0], r[2])).collect(),
-            style: LineStyle::Dotted,
-            color: PALETTE[2],
-        },
+        Series::line(
+            "exact (all orders in R/L)",
+            curve.rows.iter().map(|r| (r[0], r[1])).collect(),
+            LineStyle::Solid,
+            PALETTE[0],
+        ),
+        Series::line(
+            format!("leading order in R/L: {}", fig.leading_text()),
+            curve.rows.iter().map(|r| (r[0], r[2])).collect(),
+            LineStyle::Dashed,
+            PALETTE[2],
+        ),
     ];
     // The exact curve sets the range; the leading-order line (cot alpha diverges at 0) is clipped.
-    let (lo, hi) = Chart::fit_y(&series[..1], &[], 0.08);
-    Chart {
-        title: format!("{}: {} vs pitch angle, L/R = {}", fig.caption(), fig.symbol(), FIG_L_OVER_R),
-        x_label: "pitch angle alpha (rad)".into(),
-        y_label: format!("{} (dimensionless)", fig.symbol()),
-        x_range: (0.0, 0.5 * PI),
-        y_range: (lo.min(0.0), hi),
+    let (lo, hi) = plot::fit_range(curve.rows.iter().map(|r| r[1]).chain([0.0]), Scale::Linear);
+    let mut chart = Chart::new(
+        Axis::linear("pitch angle \u{3b1} (rad)").range(0.0, 0.5 * PI),
+        Axis::linear(format!("{} (dimensionless)", fig.symbol())).range(lo, hi),
         series,
-        legend: fig.legend(),
-        size: (800, 600),
-    }
+    );
+    chart.legend = fig.legend();
+    chart.caption = f_caption(fig);
+    chart
+}
+
+/// The caption of a force-density figure (report.md; not drawn in the image).
+pub(crate) fn force_caption(name: &str, title: &str, rows: &[(f64, Option<Vec3>, Vec3)]) -> String {
+    let sbt = rows.iter().all(|r| r.1.is_some());
+    format!(
+        "{}: {title}. Frame components K1 (normal n), K2 (binormal b), K3 (tangent t) of the force per \
+         length against s/L; {}",
+        name.replace("fig", "Fig. "),
+        if sbt {
+            "solid with markers: slender-body theory (one value per segment), dashed: resistive-force theory."
+        } else {
+            "dashed: resistive-force theory (no slender-body values in this build)."
+        }
+    )
 }
 
 pub(crate) fn force_chart(name: &str, title: &str, unit: &str, rows: &[(f64, Option<Vec3>, Vec3)]) -> Chart {
     let labels = ["K1 (n)", "K2 (b)", "K3 (t)"];
     let mut series = Vec::new();
+    let sbt = rows.iter().all(|r| r.1.is_some());
     for c in 0..3 {
-        if rows.iter().all(|r| r.1.is_some()) {
-            series.push(Series {
-                name: format!("SBT {}", labels[c]),
-                points: rows.iter().filter_map(|r| r.1.map(|k| (r.0, k[c]))).collect(),
-                style: LineStyle::Solid,
-                color: PALETTE[c + 1],
-            });
+        if sbt {
+            let s = Series::line(
+                format!("SBT {}", labels[c]),
+                rows.iter().filter_map(|r| r.1.map(|k| (r.0, k[c]))).collect(),
+                LineStyle::Solid,
+                PALETTE[c + 1],
+            );
+            // One value per segment: discrete, so marked where they are few enough to see.
+            series.push(if rows.len() <= 60 { s.with_marker(Marker::ALL[c]) } else { s });
         }
-        series.push(Series {
-            name: format!("RFT {}", labels[c]),
-            points: rows.iter().map(|r| (r.0, r.2[c])).collect(),
-            style: LineStyle::Dashed,
-            color: PALETTE[c + 1],
-        });
+        series.push(Series::line(
+            format!("RFT {}", labels[c]),
+            rows.iter().map(|r| (r.0, r.2[c])).collect(),
+            LineStyle::Dashed,
+            PALETTE[c + 1],
+        ));
     }
-    let (lo, hi) = Chart::fit_y(&series, &[], 0.12);
-    let sbt_missing = rows.iter().any(|r| r.1.is_none());
-    Chart {
-        title: format!(
-            "{}: {title}{}",
-            name.replace("fig", "Fig. "),
-            if sbt_missing { " (RFT only: no SBT in this build)" } else { "" }
-        ),
-        x_label: "arc length s/L".into(),
-        y_label: format!("K components (units of {unit})"),
-        x_range: (0.0, 1.0),
-        // Room below the curves for the legend (six entries).
-        y_range: (lo.min(0.0) - 0.5 * (hi - lo.min(0.0)), hi),
+    let values = rows.iter().flat_map(|r| r.2.into_iter().chain(r.1.into_iter().flatten()));
+    let (lo, hi) = plot::fit_range(values, Scale::Linear);
+    let mut chart = Chart::new(
+        Axis::linear("arc length s/L").range(0.0, 1.0),
+        Axis::linear(format!("K / ({unit})")).range(lo, hi),
         series,
-        legend: LegendPosition::LowerMiddle,
-        size: (800, 600),
-    }
+    );
+    // Six entries beside the plot, so the curves keep the whole panel.
+    chart.legend = LegendPosition::OutsideRight;
+    chart.caption = force_caption(name, title, rows);
+    chart
 }

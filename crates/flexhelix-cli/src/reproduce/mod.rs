@@ -22,7 +22,7 @@ pub use summary::*;
 pub use table1::*;
 
 use crate::output::{prepare_dir, progress, sig, write_atomic};
-use crate::plot::{self, Chart, LegendPosition, LineStyle, PALETTE, Series};
+use crate::plot::{self, Axis, Chart, LegendPosition, LineStyle, Marker, PALETTE, Scale, Series};
 use anyhow::Context;
 use flexhelix::closed_form;
 use flexhelix::geometry::{CurveDiscretisation, Shape};
@@ -74,7 +74,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     } else {
         let st = &summary.stiffness;
         println!(
-            "wrote report.md, summary.json, table1.csv, table1_convergence.csv, stiffness.csv and fig3-fig8 (csv, svg, png) to {}",
+            "wrote report.md, errata.md, summary.json, table1.csv, table1_convergence.csv, stiffness.csv and fig3-fig8 (csv, svg, png) to {}",
             args.out.display()
         );
         println!(
@@ -126,6 +126,7 @@ pub fn reproduce(args: &ReproduceArgs, sbt: Option<Collocation>) -> anyhow::Resu
 
     // Figs. 3, 4, 7, 8.
     let mut curves = Vec::new();
+    let mut captions: Vec<(String, String)> = Vec::new();
     for fig in FigureF::ALL {
         pb.set_message(format!("{} ({} solves)", fig.name(), grid.len()));
         let curve = f_curve(fig, &grid, &tick)?;
@@ -134,11 +135,13 @@ pub fn reproduce(args: &ReproduceArgs, sbt: Option<Collocation>) -> anyhow::Resu
             curve.rows.iter().map(|r| r.iter().map(|v| num(*v)).collect()),
         )?;
         write_atomic(&dir.join(format!("{}.csv", fig.name())), &bytes)?;
+        let chart = f_chart(&curve);
         plot::line_chart(
-            &f_chart(&curve),
+            &chart,
             &dir.join(format!("{}.svg", fig.name())),
             &dir.join(format!("{}.png", fig.name())),
         )?;
+        captions.push((fig.name().to_string(), chart.caption.clone()));
         figures.insert(fig.name().to_string(), files(fig.name()));
         tick();
         curves.push(curve);
@@ -174,11 +177,9 @@ pub fn reproduce(args: &ReproduceArgs, sbt: Option<Collocation>) -> anyhow::Resu
             }),
         )?;
         write_atomic(&dir.join(format!("{name}.csv")), &bytes)?;
-        plot::line_chart(
-            &force_chart(name, title, unit, &rows),
-            &dir.join(format!("{name}.svg")),
-            &dir.join(format!("{name}.png")),
-        )?;
+        let chart = force_chart(name, title, unit, &rows);
+        plot::line_chart(&chart, &dir.join(format!("{name}.svg")), &dir.join(format!("{name}.png")))?;
+        captions.push((name.to_string(), chart.caption.clone()));
         figures.insert(name.to_string(), files(name));
         tick();
     }
@@ -320,7 +321,9 @@ pub fn reproduce(args: &ReproduceArgs, sbt: Option<Collocation>) -> anyhow::Resu
         wall_time_s: wall,
     };
     write_atomic(&dir.join("summary.json"), serde_json::to_string_pretty(&summary)?.as_bytes())?;
-    let mut report = report_md(&curves, &eqs, &table, &st, wall);
+    captions.sort();
+    write_atomic(&dir.join(ERRATA), errata_for_output().as_bytes())?;
+    let mut report = report_md(&captions, &curves, &eqs, &table, &st, wall);
     report.push_str(&convergence_md(&summary.table1_convergence));
     write_atomic(&dir.join("report.md"), report.as_bytes())?;
     tick();

@@ -2,6 +2,43 @@
 
 use super::*;
 
+/// The errata file written beside report.md, which links into it.
+pub const ERRATA: &str = "errata.md";
+
+/// docs/errata.md of the source tree, as written into the output folder: links to the
+/// repository's other docs become plain text naming them (they are not in the output folder);
+/// links inside the file and to the web stay links.
+pub fn errata_for_output() -> String {
+    const TEXT: &str = include_str!("../../../../docs/errata.md");
+    let mut out = String::with_capacity(TEXT.len());
+    let mut rest = TEXT;
+    while let Some(i) = rest.find("](") {
+        let Some(open) = rest[..i].rfind('[') else {
+            out.push_str(&rest[..i + 2]);
+            rest = &rest[i + 2..];
+            continue;
+        };
+        let Some(close) = rest[i + 2..].find(')') else {
+            break;
+        };
+        let target = &rest[i + 2..i + 2 + close];
+        let label = &rest[open + 1..i];
+        out.push_str(&rest[..open]);
+        if target.starts_with('#') || target.contains("://") {
+            out.push_str(&rest[open..i + 3 + close]);
+        } else if label == target || label.ends_with(".md") {
+            out.push_str(&format!("`docs/{target}` of the flexhelix source"));
+        } else {
+            out.push_str(&format!("{label} (`docs/{target}` of the flexhelix source)"));
+        }
+        rest = &rest[i + 3 + close..];
+    }
+    out.push_str(rest);
+    format!(
+        "<!-- Written by `flexhelix reproduce` from docs/errata.md of the flexhelix source; report.md links here. -->\n\n{out}"
+    )
+}
+
 /// Half a unit in the last of `digits` printed significant digits, relative to `printed`.
 pub fn printed_tolerance(printed: f64, digits: i32) -> f64 {
     let e = printed.abs().log10().floor() as i32;
@@ -9,7 +46,7 @@ pub fn printed_tolerance(printed: f64, digits: i32) -> f64 {
 }
 
 pub(crate) fn verdict(printed: f64, ours: Option<f64>, tol: f64, anchor: Option<&str>) -> String {
-    let link = |a: &str| format!("[errata](docs/errata.md#{a})");
+    let link = |a: &str| format!("[errata]({ERRATA}#{a})");
     match ours {
         None => "not computed (needs slender-body theory)".into(),
         Some(o) => {
@@ -35,6 +72,7 @@ pub(crate) fn rel_str(printed: f64, ours: Option<f64>) -> String {
 
 /// report.md: every number the paper prints that we compute, ours beside it.
 pub fn report_md(
+    captions: &[(String, String)],
     curves: &[FCurve],
     eqs: &[EquationRow],
     table: &[Table1Entry],
@@ -98,6 +136,12 @@ pub fn report_md(
         "| fig6 | K (n, b, t) / (eta v) vs s/L, close coil (R = 0.6 um, P = 0.5 um, 11.5 turns) in axial flow{} | [fig6.csv](fig6.csv), [fig6.svg](fig6.svg), [fig6.png](fig6.png) |\n",
         if sbt { "" } else { "; RFT only" }
     );
+    let _ =
+        writeln!(s, "Captions (the images carry no titles; PNG 1800 x 1350 px at 300 dpi, SVG vector):\n");
+    for (name, caption) in captions {
+        let _ = writeln!(s, "- **{name}**: {caption}");
+    }
+    let _ = writeln!(s);
     for c in curves {
         let near = c.rows.iter().min_by(|a, b| (a[0] - alpha_n).abs().total_cmp(&(b[0] - alpha_n).abs()));
         if let Some(r) = near {
@@ -128,7 +172,7 @@ pub fn report_md(
             if e.order == "exact" { "agrees".to_string() } else { "agrees to O(R/L), as printed".to_string() }
         } else {
             match e.anchor {
-                Some(a) => format!("differs: see [errata](docs/errata.md#{a})"),
+                Some(a) => format!("differs: see [errata]({ERRATA}#{a})"),
                 None => "differs".into(),
             }
         };
@@ -147,8 +191,8 @@ pub fn report_md(
     let _ = writeln!(
         s,
         "\nEq. (27) as printed, dz/L = (chi_a E^2 R / A) f_f, is not dimensionless; Eq. (30) and our f_f carry R^2 \
-         ([errata](docs/errata.md#eq-27)). Eq. (A37) prints dz/L = (w R^2 L / 2A) f_w while Fig. 8 has f_w -> 1/2; the \
-         solver gives dz/L -> w R^2 L / (2A), so A37's extra 1/2 is a misprint ([errata](docs/errata.md#eq-a37)).\n"
+         ([errata]({ERRATA}#eq-27)). Eq. (A37) prints dz/L = (w R^2 L / 2A) f_w while Fig. 8 has f_w -> 1/2; the \
+         solver gives dz/L -> w R^2 L / (2A), so A37's extra 1/2 is a misprint ([errata]({ERRATA}#eq-a37)).\n"
     );
 
     let _ = writeln!(s, "## Table I: dz_SBT / dz_RFT\n");
@@ -179,7 +223,7 @@ pub fn report_md(
             Some(c) => format!(
                 "Slender-body theory: {c} collocation, tangent segments, N chosen inside the stable range (segment \
                  length near 4a), as `model = \"sbt\"` does. One-point collocation is discretisation-sensitive at the \
-                 percent level ([errata](docs/errata.md#table-i), docs/sbt.md); the printed ratios are matched to 3% by \
+                 percent level ([errata]({ERRATA}#table-i), docs/sbt.md); the printed ratios are matched to 3% by \
                  the turn reading of lambda only, while the radian reading printed below Eq. (11) is 30% off."
             ),
             None => String::new(),
@@ -214,7 +258,7 @@ pub fn report_md(
         "With the stated inputs (left-handed normal helix R = 0.22 um, P = 2.4 um, four turns, a = 0.01 um, \
          eta = 1e-3 Pa s, 100 Hz = 2 pi 100 rad/s, |dz| < 0.2 um) RFT gives A >= {} N m^2 (lambda = 2 pi R/sin alpha) or \
          {} N m^2 (lambda = R/sin alpha): {:.1} and {:.1} times the printed 1.0e-24 \
-         ([errata](docs/errata.md#berg-bound)). Eq. (29) at leading order gives {} N m^2 (for whole turns the exact f_r \
+         ([errata]({ERRATA}#berg-bound)). Eq. (29) at leading order gives {} N m^2 (for whole turns the exact f_r \
          equals cot(alpha): the O(R/L) end terms vanish). The filament would have to be {:.2} um long ({:.2} turns; exact \
          bound there {} N m^2) for the stated inputs to give 1.0e-24. R^2 in place of R^3 is ruled out by dimensions. Every combination of the \
          other candidate readings (dz scales as omega / ln(lambda/a), so these are the exact solve rescaled):\n",
@@ -267,7 +311,7 @@ pub fn report_md(
         s,
         "### Small parameters\n\nField estimate R^2 chi_a E^2 / A = {} (printed 0.02); Washizu's dipole gives chi_a = {} C m/V \
          (printed 5e-25). The introduction's eta v R^2 L / A = {}, i.e. {:.1}%, not \"a fraction of a percent\" \
-         ([errata](docs/errata.md#small-parameter)).\n",
+         ([errata]({ERRATA}#small-parameter)).\n",
         sig(st.field_estimate),
         sig(st.washizu_chi),
         sig(st.small_parameter),

@@ -1,6 +1,6 @@
 //! The dz plot of a sweep.
 
-use crate::plot::{Chart, LegendPosition, LineStyle, PALETTE, Series};
+use crate::plot::{Axis, Chart, LegendPosition, LineStyle, Marker, PALETTE, Series};
 use flexhelix::units::{self, Dimension};
 use flexhelix_case::sweep::{Row, si_unit};
 use flexhelix_case::{CASE_KEYS, ValueKind};
@@ -39,8 +39,27 @@ fn numeric_cells(key: &str, cells: &[&str]) -> Option<(Vec<f64>, Option<Dimensio
     Some((xs, dim.filter(|d| *d != Dimension::DIMENSIONLESS)))
 }
 
+/// True if the values (of one sign, at least 3 distinct) are evenly spaced in log: a `log = true`
+/// range, whose plot gets a log axis.
+pub fn log_spaced(xs: &[f64]) -> bool {
+    let mut v: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
+    if v.is_empty() || !(v.iter().all(|x| *x > 0.0) || v.iter().all(|x| *x < 0.0)) {
+        return false;
+    }
+    let mut v: Vec<f64> = v.drain(..).map(f64::abs).collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    if v.len() < 3 {
+        return false;
+    }
+    let r = v[1] / v[0];
+    let linear = (v[2] - v[1] - (v[1] - v[0])).abs() <= 1e-9 * v[2];
+    !linear && r > 1.0 + 1e-9 && v.windows(2).all(|w| ((w[1] / w[0]) / r - 1.0).abs() < 1e-6)
+}
+
 /// dz(L) against the first swept key, one line per combination of the other keys (crossed), or
-/// a single line (zip or one key); past 8 lines they share one legend entry.
+/// a single line (zip or one key); past 8 lines they share one legend entry. Every case is a
+/// marker; a log-spaced first key gets a log axis (|x| for negative values).
 pub fn dz_chart(keys: &[String], zip: bool, rows: &[Row]) -> Chart {
     let first = keys.first().map_or("case", String::as_str);
     let cells: Vec<&str> = rows.iter().map(|r| r.values.first().map_or("", String::as_str)).collect();
@@ -96,16 +115,29 @@ pub fn dz_chart(keys: &[String], zip: bool, rows: &[Row]) -> Chart {
     for g in &mut groups {
         g.1.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
+    let log = log_spaced(&xs);
+    let negative = log && xs.iter().any(|x| *x < 0.0);
+    if negative {
+        for g in &mut groups {
+            for p in &mut g.1 {
+                p.0 = -p.0;
+            }
+        }
+    }
     let styles = [LineStyle::Solid, LineStyle::Dashed];
     let series: Vec<Series> = if groups.len() <= 8 {
         groups
             .into_iter()
             .enumerate()
-            .map(|(i, (name, points))| Series {
-                name,
-                points,
-                style: styles[(i / PALETTE.len()) % styles.len()],
-                color: PALETTE[i % PALETTE.len()],
+            .map(|(i, (name, mut points))| {
+                points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                Series {
+                    name,
+                    points,
+                    style: styles[(i / PALETTE.len()) % styles.len()],
+                    color: PALETTE[i % PALETTE.len()],
+                    marker: Some(Marker::ALL[i % Marker::ALL.len()]),
+                }
             })
             .collect()
     } else {
@@ -123,34 +155,58 @@ pub fn dz_chart(keys: &[String], zip: bool, rows: &[Row]) -> Chart {
             points,
             style: LineStyle::Solid,
             color: PALETTE[1],
+            marker: Some(Marker::Circle),
         }]
-    };
-    let (lo, hi) = xs
-        .iter()
-        .filter(|x| x.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
-    let x_range = if !(lo.is_finite() && hi.is_finite()) {
-        (0.0, 1.0)
-    } else if hi > lo {
-        let pad = 0.02 * (hi - lo);
-        (lo - pad, hi + pad)
-    } else {
-        let pad = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
-        (lo - pad, hi + pad)
     };
     // The legend goes to the upper corner the curves leave free.
     let rising = series.iter().any(|s| {
         let fin: Vec<f64> = s.points.iter().map(|p| p.1).filter(|y| y.is_finite()).collect();
         fin.len() >= 2 && fin[fin.len() - 1] > fin[0]
     });
-    Chart {
-        title: format!("flexhelix sweep: dz(L) against {first}"),
-        x_label,
-        y_label: format!("dz(L) ({yp}m)"),
-        x_range,
-        y_range: Chart::fit_y(&series, &[], 0.08),
+    let x_label = if negative { format!("\u{2212}{x_label}") } else { x_label };
+    let mut chart = Chart::new(
+        if log { Axis::log(x_label) } else { Axis::linear(x_label) },
+        Axis::linear(format!("dz(L) ({yp}m)")),
         series,
-        legend: if rising { LegendPosition::UpperLeft } else { LegendPosition::UpperRight },
-        size: (800, 600),
+    );
+    chart.legend = if rising { LegendPosition::UpperLeft } else { LegendPosition::UpperRight };
+    chart.caption = format!("dz(L) against {first}, one marker per case");
+    chart
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plot::Scale;
+
+    fn rows(values: &[&str]) -> Vec<Row> {
+        values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| Row {
+                case: i,
+                values: vec![v.to_string()],
+                report: vec![("extension.dz".into(), format!("{}", 1e-7 * (i as f64 + 1.0)))],
+                error: String::new(),
+            })
+            .collect()
+    }
+
+    /// Issue 12, item 7: a log sweep's dz plot gets a log axis (also over negative values), and
+    /// every case is a marker.
+    #[test]
+    fn a_log_sweep_gets_a_log_axis_and_markers() {
+        let keys = vec!["filament.filament_radius".to_string()];
+        let log = dz_chart(&keys, false, &rows(&["1e-9 m", "1e-8 m", "1e-7 m", "1e-6 m"]));
+        assert_eq!(log.x.scale, Scale::Log);
+        assert!(log.series.iter().all(|s| s.marker.is_some()));
+        let pitch = vec!["filament.pitch".to_string()];
+        let neg = dz_chart(&pitch, false, &rows(&["-5e-7 m", "-1e-6 m", "-2e-6 m", "-4e-6 m"]));
+        assert_eq!(neg.x.scale, Scale::Log);
+        assert!(neg.series[0].points.iter().all(|p| p.0 > 0.0), "drawn as |x| on the log axis");
+        assert!(neg.x.label.starts_with('\u{2212}'), "{}", neg.x.label);
+        let lin = dz_chart(&pitch, false, &rows(&["1e-6 m", "2e-6 m", "3e-6 m"]));
+        assert_eq!(lin.x.scale, Scale::Linear);
+        assert!(lin.series.iter().all(|s| s.marker.is_some()));
     }
 }
