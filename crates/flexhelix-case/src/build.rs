@@ -108,20 +108,8 @@ pub fn shape(case: &Case) -> Result<(Shape, f64), String> {
 /// The message of a library problem error, naming the case-file keys it is about.
 pub fn problem_error(case: &Case, e: &ProblemError) -> String {
     match e {
-        ProblemError::Sbt(SbtError::SegmentsOutOfRange { n, min, max, reason }) => {
-            match case.hydrodynamics.segments {
-                Some(_) => format!(
-                    "hydrodynamics.segments = {n}: outside the allowed range {min}..={max} for this helix and \
-                     filament_radius ({reason})"
-                ),
-                None => format!("hydrodynamics.model = \"sbt\": {e}"),
-            }
-        }
-        ProblemError::Sbt(SbtError::NoStableSegmentCount { reason }) => format!(
-            "hydrodynamics.model = \"sbt\": no segment count is stable for this helix ({reason}); use a \
-             thinner filament_radius or model = \"rft\""
-        ),
-        ProblemError::Sbt(e @ SbtError::TooThin { .. }) => sbt_error(case, e),
+        // One wording for every command: `resistance` reports the same errors through sbt_error.
+        ProblemError::Sbt(e) => sbt_error(case, e),
         ProblemError::TooLong { .. } => match &case.filament {
             Filament::Helix { extent: HelixExtent::Turns(n), .. } => format!("filament.turns = {n}: {e}"),
             Filament::Helix { extent: HelixExtent::Length(l), .. } => {
@@ -146,19 +134,20 @@ pub fn sbt_error(case: &Case, e: &SbtError) -> String {
         SbtError::SegmentsOutOfRange { .. } => {
             format!("slender-body theory with filament.filament_radius = {a:e} m: {e}")
         }
-        SbtError::NoStableSegmentCount { reason } => format!(
-            "slender-body theory: no segment count is stable for this filament ({reason}); use a thinner \
-             filament.filament_radius"
-        ),
+        SbtError::NoStableSegmentCount { reason } => {
+            format!("hydrodynamics.model = \"sbt\": no segment count is allowed for this filament: {reason}")
+        }
         SbtError::TooThick { filament_radius, curvature_radius } => format!(
             "filament.filament_radius = {filament_radius:e} m is not smaller than the radius of curvature \
-             {curvature_radius:e} m of the centreline{}: the filament must be thinner than its bend (a < R)",
+             {curvature_radius:e} m of the centreline{}: the filament must be thinner than its bend \
+             (a < 1/kappa)",
             if matches!(case.filament, Filament::Ring { .. }) { " (filament.radius)" } else { "" }
         ),
         SbtError::TooThin { filament_radius, size } => format!(
             "filament.filament_radius = {filament_radius:e} m is too thin for slender-body theory in double \
              precision: it must be at least {:e} of the filament's size {size:e} m (length or largest \
-             coordinate), i.e. >= {:e} m, or the collocation points are lost to rounding",
+             coordinate), i.e. >= {:e} m, or the collocation points are lost to rounding; use a thicker \
+             filament.filament_radius or hydrodynamics.model = \"rft\"",
             flexhelix::hydro::sbt::MIN_RADIUS_RATIO,
             flexhelix::hydro::sbt::MIN_RADIUS_RATIO * size
         ),
@@ -173,10 +162,13 @@ pub fn sbt_error(case: &Case, e: &SbtError) -> String {
             "the shortest slender-body segment is {:.3} a, below the stability limit {H_MIN_OVER_A} a \
              (a = filament.filament_radius = {filament_radius:e} m, {segments} segments){}",
             shortest / filament_radius,
-            if *given {
-                ": give fewer hydrodynamics.segments"
-            } else {
-                ": give hydrodynamics.segments explicitly (fewer)"
+            match (&case.filament, *given) {
+                (Filament::Polyline { points, closed, .. }, _) => format!(
+                    ": give fewer hydrodynamics.segments, e.g. {} (one per edge, each edge is long enough)",
+                    if *closed { points.len() } else { points.len() - 1 }
+                ),
+                (_, true) => ": give fewer hydrodynamics.segments".to_string(),
+                (_, false) => ": give hydrodynamics.segments explicitly (fewer)".to_string(),
             }
         ),
         SbtError::Geometry(GeometryError::PolylineSelfCrossing { first, second, distance, diameter }) => {

@@ -28,7 +28,7 @@ pub fn stable_segment_range(
 ) -> Result<std::ops::RangeInclusive<usize>, SbtError> {
     let (min, max) = bounds(shape, filament_radius);
     if min > max {
-        return Err(SbtError::NoStableSegmentCount { reason: range_reason(shape, filament_radius, min) });
+        return Err(SbtError::NoStableSegmentCount { reason: no_stable_reason(shape, filament_radius) });
     }
     Ok(min..=max)
 }
@@ -53,35 +53,99 @@ fn bounds(shape: &Shape, a: f64) -> (usize, usize) {
     (min, max)
 }
 
-/// Why N lies outside the allowed range (text for [`SbtError::SegmentsOutOfRange`]).
+/// The largest N the stability limit h >= H_MIN_OVER_A a allows (before the memory cap).
+fn stable_max(shape: &Shape, a: f64) -> f64 {
+    (shape.length() / (H_MIN_OVER_A * a) * (1.0 + 1e-12)).floor()
+}
+
+/// The smallest N that resolves the curvature, h kappa <= MAX_H_KAPPA.
+fn resolving_min(shape: &Shape) -> usize {
+    (shape.length() * shape.max_curvature() / MAX_H_KAPPA * (1.0 - 1e-12)).ceil() as usize
+}
+
+/// Why N lies outside the allowed range (text for [`SbtError::SegmentsOutOfRange`]). Each bound
+/// has its own reason: the stability limit and the memory cap bound N from above, the curvature
+/// and the polyline's edges from below.
 pub(super) fn range_reason(shape: &Shape, a: f64, n: usize) -> String {
     let (min, max) = bounds(shape, a);
     let l = shape.length();
     let h = l / n as f64;
     let kappa = shape.max_curvature();
-    if n > MAX_SEGMENTS && n > min {
-        format!("N > {MAX_SEGMENTS} would need more than {:.2} GB for Q", mem_gb(n))
-    } else if n > max {
+    if n > max && (n as f64) > stable_max(shape, a) {
         format!(
             "h = L/N = {:.3} a is shorter than the stability limit {H_MIN_OVER_A} a \
-             (ill-conditioned first-kind system)",
+             (ill-conditioned first-kind system); give at most N = {max}",
             h / a
         )
+    } else if n > max {
+        format!("N > {MAX_SEGMENTS} would need more than {:.2} GB for Q; give at most N = {max}", mem_gb(n))
     } else if n < shape.min_pieces() {
-        format!("the polyline has {} edges", shape.min_pieces())
+        format!("the polyline has {} edges, and each needs at least one segment", shape.min_pieces())
     } else if n < min {
         format!(
             "h kappa = {:.3} exceeds {MAX_H_KAPPA}: segments too long to follow the curvature \
-             (h = {:.3} a)",
+             (h = {:.3} a); give at least N = {min}",
             h * kappa,
             h / a
         )
     } else {
-        format!(
-            "no N satisfies both h >= {H_MIN_OVER_A} a (N <= {max}) and h kappa <= {MAX_H_KAPPA} \
-             (N >= {min}): the filament is too thick for its curvature"
-        )
+        format!("N = {n} is inside {min}..={max}")
     }
+}
+
+/// Why no N is allowed (text for [`SbtError::NoStableSegmentCount`]), with advice that works:
+/// a filament too thick for its curvature needs a thinner one, but one too long for the memory
+/// cap does not get better with a thinner filament, only with a shorter one.
+pub(super) fn no_stable_reason(shape: &Shape, a: f64) -> String {
+    let l = shape.length();
+    let kappa = shape.max_curvature();
+    let stable = stable_max(shape, a);
+    let resolve = resolving_min(shape);
+    let pieces = shape.min_pieces();
+    let mut why = Vec::new();
+    if (resolve as f64) > stable {
+        why.push(format!(
+            "following the curvature (h kappa <= {MAX_H_KAPPA}) needs N >= {resolve}, but the stability \
+             limit h >= {H_MIN_OVER_A} a allows at most N = {stable}: the filament is too thick for its \
+             curvature (a kappa = {:.3}, allowed up to {:.1}); use a filament radius below {:e} m or model \
+             = \"rft\"",
+            a * kappa,
+            MAX_H_KAPPA / H_MIN_OVER_A,
+            MAX_H_KAPPA / (H_MIN_OVER_A * kappa)
+        ));
+    }
+    if resolve > MAX_SEGMENTS {
+        let max_length = MAX_SEGMENTS as f64 * MAX_H_KAPPA / kappa;
+        let shorter = match shape {
+            Shape::Helix { helix, .. } => format!(
+                "at most {:.0} turns ({max_length:.3e} m) of this helix",
+                (max_length / l * helix.turns()).floor()
+            ),
+            _ => format!("at most {max_length:.3e} m long"),
+        };
+        why.push(format!(
+            "following the curvature (h kappa <= {MAX_H_KAPPA}) along L = {l:.4e} m needs N >= {resolve} \
+             segments, more than the cap N <= {MAX_SEGMENTS} ({:.2} GB for Q at N = {resolve}); a thinner \
+             filament does not help: use a shorter filament, {shorter}, or model = \"rft\"",
+            mem_gb(resolve)
+        ));
+    }
+    if pieces > MAX_SEGMENTS {
+        why.push(format!(
+            "the polyline has {pieces} edges, each needs a segment, and N is capped at {MAX_SEGMENTS} \
+             (memory); use fewer points"
+        ));
+    } else if (pieces as f64) > stable {
+        why.push(format!(
+            "the polyline has {pieces} edges, each needs a segment of at least {H_MIN_OVER_A} a, but its \
+             length allows only {stable}; space the points further apart or use a thinner filament"
+        ));
+    }
+    if why.is_empty() {
+        let (min, max) = bounds(shape, a);
+        why.push(format!("the allowed range {min}..={max} is empty"));
+    }
+    why.join("; and ")
 }
 
 fn mem_gb(n: usize) -> f64 {
