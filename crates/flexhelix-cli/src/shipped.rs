@@ -19,15 +19,60 @@ pub const SHIPPED_CASES: &[(&str, &str)] = &[
     ("weight.toml", include_str!("../../../cases/weight.toml")),
 ];
 
-/// First comment line of a case file, without the `#`.
-pub fn summary_line(text: &str) -> &str {
-    text.lines().find_map(|l| l.strip_prefix('#')).map_or("", str::trim)
+/// The first sentence of a case file's leading comment, without the `#`s: the comment lines
+/// are joined and cut after the first full stop that ends a sentence (not one of `Sec.`, `Eq.`,
+/// `Fig.`, `e.g.`, ...), so no description is cut mid-sentence.
+pub fn summary_line(text: &str) -> String {
+    let mut joined = String::new();
+    for line in text.lines() {
+        let Some(c) = line.trim_start().strip_prefix('#') else {
+            break;
+        };
+        let c = c.trim();
+        if c.is_empty() {
+            break;
+        }
+        if !joined.is_empty() {
+            joined.push(' ');
+        }
+        joined.push_str(c);
+    }
+    match sentence_end(&joined) {
+        Some(i) => joined[..=i].to_string(),
+        None => joined,
+    }
+}
+
+/// Abbreviations whose full stop does not end a sentence.
+const ABBREVIATIONS: &[&str] =
+    &["sec.", "secs.", "eq.", "eqs.", "fig.", "figs.", "e.g.", "i.e.", "cf.", "vs.", "ref."];
+
+/// Byte index of the first `.`, `?` or `!` that ends a sentence: followed by a space or the end,
+/// and not the stop of an abbreviation.
+fn sentence_end(text: &str) -> Option<usize> {
+    let b = text.as_bytes();
+    (0..b.len()).find(|&i| {
+        if !matches!(b[i], b'.' | b'?' | b'!') || !(i + 1 == b.len() || b[i + 1] == b' ') {
+            return false;
+        }
+        let word_start = text[..i].rfind([' ', '(']).map_or(0, |j| j + 1);
+        let word = text[word_start..=i].to_ascii_lowercase();
+        !ABBREVIATIONS.contains(&word.as_str())
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::path::Path;
+
+    #[test]
+    fn summaries_are_whole_first_sentences() {
+        let t = "# A helix (Sec. III C, Fig. 5) rotating\n# at 100 Hz, e.g. a flagellum. More text\n# here.\n[filament]\n";
+        assert_eq!(summary_line(t), "A helix (Sec. III C, Fig. 5) rotating at 100 Hz, e.g. a flagellum.");
+        assert_eq!(summary_line("# R = 0.01 um and no stop\n"), "R = 0.01 um and no stop");
+        assert_eq!(summary_line("[filament]\n"), "");
+    }
 
     #[test]
     fn docs_case_file_md_is_current() {
@@ -52,7 +97,12 @@ mod tests {
         embedded.sort();
         assert_eq!(on_disk, embedded);
         for (name, text) in SHIPPED_CASES {
-            assert!(!summary_line(text).is_empty(), "{name} needs a leading comment");
+            let summary = summary_line(text);
+            assert!(!summary.is_empty(), "{name} needs a leading comment");
+            assert!(
+                sentence_end(&summary) == Some(summary.len() - 1),
+                "{name}: `flexhelix cases` would cut `{summary}` mid-sentence"
+            );
             flexhelix_case::parse_case(text, &dir).unwrap_or_else(|e| panic!("{name}: {e}"));
         }
     }

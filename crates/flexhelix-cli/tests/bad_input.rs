@@ -701,7 +701,8 @@ fn rows() -> Vec<Row> {
         row(
             "stiffness_neither",
             Args(BASE.into(), vec!["stiffness", "{case}"]),
-            &["the following required arguments were not provided", "--extension"],
+            // Both options are named (issue 12, item 5: only --extension was).
+            &["the following required arguments were not provided", "--extension", "--slope"],
         ),
         row(
             "cases_unknown_name",

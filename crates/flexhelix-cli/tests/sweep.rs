@@ -199,8 +199,8 @@ fn json_token(doc: &str, key: &str) -> String {
 fn dz_equals_solve_json_on_the_same_case_built_by_hand() {
     let dir = tempdir();
     for (case, pitch_line, extra) in [
-        ("open-coil-rotation.toml", "pitch = \"2.4 um\"", ""),
-        ("open-coil-rotation-sbt.toml", "pitch = \"2.4 um\"", "\"hydrodynamics.segments\" = [60]\n"),
+        ("open-coil-rotation.toml", "pitch = \"-2.4 um\"", ""),
+        ("open-coil-rotation-sbt.toml", "pitch = \"-2.4 um\"", "\"hydrodynamics.segments\" = [60]\n"),
     ] {
         let f = sweep_file(
             &dir,

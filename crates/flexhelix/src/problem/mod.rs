@@ -272,7 +272,10 @@ impl Problem {
             let ratio = self.helix.pitch().abs() / (2.0 * std::f64::consts::PI * self.helix.radius());
             let rft = matches!(self.model, Model::Rft | Model::RftCoefficients { .. });
             if rft && ratio < 1.0 {
-                warnings.push(Warning::RftCloseCoil { pitch_over_circumference: ratio });
+                warnings.push(Warning::RftCloseCoil {
+                    pitch_over_circumference: ratio,
+                    rotation: matches!(self.load, LoadCase::Rotation { .. }),
+                });
             }
         }
         Ok(Solution {

@@ -12,8 +12,9 @@ pub enum Warning {
     LargeDeflection { max_rotation: f64, max_displacement_over_length: f64 },
     /// ln(lambda/a) too small for the asymptotic resistance coefficients.
     NotSlender { log_lambda_over_a: f64 },
-    /// RFT for a close-coiled helix, where it neglects the shielding of one turn by the next.
-    RftCloseCoil { pitch_over_circumference: f64 },
+    /// RFT for a close-coiled helix, where it neglects the shielding of one turn by the next;
+    /// `rotation` says which hydrodynamic load (rotation, or axial flow).
+    RftCloseCoil { pitch_over_circumference: f64, rotation: bool },
     /// The whole filament is short compared with its thickness: ln(L/a) < 3, so both RFT and SBT
     /// (asymptotic in a/L) are rough (a fraction of a turn can pass the per-turn NotSlender test).
     ShortFilament { length_over_radius: f64 },
@@ -41,11 +42,18 @@ impl fmt::Display for Warning {
                 "the filament is only L/a = {length_over_radius:.1} filament radii long (ln(L/a) < 3): \
                  resistive-force and slender-body theory assume L >> a and are rough here"
             ),
-            Warning::RftCloseCoil { pitch_over_circumference } => write!(
+            Warning::RftCloseCoil { pitch_over_circumference, rotation } => write!(
                 f,
                 "resistive-force theory for a close-coiled helix (|P|/(2 pi R) = {pitch_over_circumference:.2} < 1): \
-                 it neglects the shielding of each turn by its neighbours and overestimates axial-flow \
-                 extension several-fold (Table I); use model = \"sbt\""
+                 it neglects the shielding of each turn by its neighbours and overestimates {}; use \
+                 model = \"sbt\"",
+                if *rotation {
+                    "the extension under rotation about 2.7-fold for the paper's close coil (Table I, \
+                     rotational: SBT/RFT = 0.37)"
+                } else {
+                    "the extension in axial flow about 4-fold for the paper's close coil (Table I, axial: \
+                     SBT/RFT = 0.24)"
+                }
             ),
         }
     }
