@@ -1,9 +1,11 @@
 //! The validated case: plain data in SI units, produced by [`crate::parse_case`].
 
+use crate::warning::CaseWarning;
 use flexhelix::LineOfAction;
 use flexhelix::RftLambda;
 use flexhelix::hydro::ModelKind;
 use flexhelix::hydro::sbt::Collocation;
+use serde::ser::{Serialize, SerializeMap, Serializer};
 
 /// A validated case, all values SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -14,6 +16,9 @@ pub struct Case {
     pub viscosity: Option<f64>,
     pub load: Load,
     pub hydrodynamics: Hydrodynamics,
+    /// What reading the case noticed (bare numbers read as SI, implausible values); every
+    /// report of this case repeats them in its `warnings`.
+    pub warnings: Vec<CaseWarning>,
 }
 
 /// Filament centreline and cross-section radius a.
@@ -140,5 +145,134 @@ impl Load {
 
     pub fn is_hydrodynamic(&self) -> bool {
         matches!(self, Load::AxialFlow { .. } | Load::Rotation { .. })
+    }
+}
+
+// The case as read, for `solve --json` (`case`) and the Python `load_case`: the tables of the
+// case file with SI values and every default filled in.
+
+impl Serialize for Case {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(5))?;
+        m.serialize_entry("filament", &self.filament)?;
+        m.serialize_entry(
+            "elasticity",
+            &[
+                ("bending_stiffness", self.elasticity.bending_stiffness),
+                ("twist_stiffness", self.elasticity.twist_stiffness),
+            ]
+            .into_iter()
+            .collect::<Ordered<f64>>(),
+        )?;
+        m.serialize_entry("fluid", &Ordered(vec![("viscosity", self.viscosity)]))?;
+        m.serialize_entry("load", &self.load)?;
+        m.serialize_entry("hydrodynamics", &self.hydrodynamics)?;
+        m.end()
+    }
+}
+
+/// A map with its keys in the given order.
+struct Ordered<T>(Vec<(&'static str, T)>);
+
+impl<T> FromIterator<(&'static str, T)> for Ordered<T> {
+    fn from_iter<I: IntoIterator<Item = (&'static str, T)>>(iter: I) -> Self {
+        Ordered(iter.into_iter().collect())
+    }
+}
+
+impl<T: Serialize> Serialize for Ordered<T> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+/// A JSON-like value of the case tables.
+#[derive(Debug, Clone, serde::Serialize)]
+#[serde(untagged)]
+enum V {
+    Num(f64),
+    Int(usize),
+    Str(&'static str),
+    Bool(bool),
+    Vec3([f64; 3]),
+    Points(Vec<[f64; 3]>),
+    Null,
+}
+
+impl Serialize for Filament {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut v: Vec<(&str, V)> = vec![("shape", V::Str(self.shape_name()))];
+        match self {
+            Filament::Helix { radius, pitch, extent, .. } => {
+                v.push(("radius", V::Num(*radius)));
+                v.push(("pitch", V::Num(*pitch)));
+                match extent {
+                    HelixExtent::Turns(n) => v.push(("turns", V::Num(*n))),
+                    HelixExtent::Length(l) => v.push(("length", V::Num(*l))),
+                }
+            }
+            Filament::Straight { length, .. } => v.push(("length", V::Num(*length))),
+            Filament::Ring { radius, .. } => v.push(("radius", V::Num(*radius))),
+            Filament::Polyline { points, closed, .. } => {
+                v.push(("points", V::Points(points.clone())));
+                v.push(("closed", V::Bool(*closed)));
+            }
+        }
+        v.push(("filament_radius", V::Num(self.filament_radius())));
+        Ordered(v).serialize(s)
+    }
+}
+
+impl Serialize for Load {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut v: Vec<(&str, V)> = vec![("kind", V::Str(self.kind_name()))];
+        match *self {
+            Load::AxialFlow { speed } => v.push(("speed", V::Num(speed))),
+            Load::Rotation { angular_velocity } => v.push(("angular_velocity", V::Num(angular_velocity))),
+            Load::Weight { force_per_length, direction } => {
+                v.push(("force_per_length", V::Num(force_per_length)));
+                v.push(("direction", V::Vec3(direction)));
+            }
+            Load::Field { field, susceptibility_anisotropy, kind, direction } => {
+                v.push(("field", V::Num(field)));
+                v.push((
+                    "field_kind",
+                    V::Str(match kind {
+                        FieldKind::Electric => "electric",
+                        FieldKind::Magnetic => "magnetic",
+                    }),
+                ));
+                v.push(("susceptibility_anisotropy", V::Num(susceptibility_anisotropy)));
+                v.push(("direction", V::Vec3(direction)));
+            }
+            Load::EndForce { force, line_of_action, direction } => {
+                v.push(("force", V::Num(force)));
+                v.push(("line_of_action", V::Str(line_of_action.name())));
+                v.push(("direction", V::Vec3(direction)));
+            }
+        }
+        Ordered(v).serialize(s)
+    }
+}
+
+impl Serialize for Hydrodynamics {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (zp, zq) = match self.rft_coefficients {
+            Some((p, q)) => (V::Num(p), V::Num(q)),
+            None => (V::Null, V::Null),
+        };
+        Ordered(vec![
+            ("model", V::Str(self.model.name())),
+            ("rft_lambda", V::Str(self.rft_lambda.name())),
+            ("segments", self.segments.map_or(V::Null, V::Int)),
+            ("collocation", V::Str(self.collocation.name())),
+            ("zeta_perp", zp),
+            ("zeta_par", zq),
+        ])
+        .serialize(s)
     }
 }

@@ -14,14 +14,17 @@ pub mod report;
 pub mod run;
 pub mod schema;
 pub mod sweep;
+mod warning;
 
 pub use build::{helix, model, problem, problem_error, sbt_error, shape};
 pub use case::{Case, Elasticity, FieldKind, Filament, HelixExtent, Hydrodynamics, Load};
 pub use error::{CaseError, Location};
+pub use parse::{MAX_PLAUSIBLE_LENGTH, MIN_PLAUSIBLE_FILAMENT_RADIUS};
 pub use parse::{parse_case, parse_case_table, parse_case_with};
 pub use polyline::{parse_polyline, read_polyline};
-pub use run::{Error, Solved};
+pub use run::{Error, Options, Solved};
 pub use schema::{CASE_KEYS, CaseKey, LOAD_KINDS, SHAPES, TABLES, ValueKind, case_reference};
+pub use warning::{CaseWarning, bare_number};
 
 use std::path::Path;
 

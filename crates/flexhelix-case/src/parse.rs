@@ -50,13 +50,15 @@
 
 use crate::case::{Case, Elasticity, FieldKind, Filament, HelixExtent, Hydrodynamics, Load};
 use crate::error::{CaseError, Location, at_suffix, location};
-use crate::polyline::parse_polyline;
+use crate::polyline::parse_polyline_warn;
 use crate::schema::{LOAD_KINDS, SHAPES, TABLES, case_key, keys_of_table, quoted_list, short};
+use crate::warning::{CaseWarning, bare_number};
 use flexhelix::hydro::ModelKind;
 use flexhelix::hydro::sbt::Collocation;
 use flexhelix::units::{self, Dimension, UnitError, dimension_name};
 use flexhelix::{LineOfAction, RftLambda};
 use serde::Deserialize;
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::path::Path;
 use toml::Spanned;
@@ -210,6 +212,8 @@ fn deserialize_raw(text: &str) -> Result<(RawCase, KeySpans), CaseError> {
 
 struct Entry<'a> {
     key: String,
+    /// Where warnings about this entry go.
+    warnings: &'a RefCell<Vec<CaseWarning>>,
     written: &'a str,
     /// Where the value starts.
     at: Option<Location>,
@@ -247,6 +251,7 @@ impl Entry<'_> {
                     if dims.len() != 1 {
                         return Err(bare_ambiguous());
                     }
+                    self.warn_bare(q.value, dims[0]);
                     (q.value, dims[0])
                 }
                 Ok(q) => {
@@ -261,7 +266,9 @@ impl Entry<'_> {
                 if dims.len() != 1 {
                     return Err(bare_ambiguous());
                 }
-                (self.number().unwrap_or(f64::NAN), dims[0])
+                let v = self.number().unwrap_or(f64::NAN);
+                self.warn_bare(v, dims[0]);
+                (v, dims[0])
             }
             other => {
                 return Err(self.invalid(format!(
@@ -275,6 +282,24 @@ impl Entry<'_> {
             return Err(self.invalid(format!("expected {want}, a finite value")));
         }
         Ok((v, d))
+    }
+
+    /// A bare number for a dimensional key is SI (the contract), but say so: it is the most
+    /// common way to get a value off by 10^6.
+    fn warn_bare(&self, value: f64, d: Dimension) {
+        if value.is_finite() && d != D::DIMENSIONLESS {
+            self.warnings.borrow_mut().push(bare_number(&self.key, self.written, value, d, self.at));
+        }
+    }
+
+    /// A warning about this entry's value.
+    fn warn(&self, message: String) {
+        self.warnings.borrow_mut().push(CaseWarning {
+            key: self.key.clone(),
+            subject: format!("{} = {}", self.key, self.written),
+            at: self.at,
+            message,
+        });
     }
 
     fn quantity1(&self, d: Dimension) -> Result<f64, CaseError> {
@@ -358,6 +383,7 @@ impl<'a> Table<'a> {
         raw: Vec<(&'static str, &'a Spanned<toml::Value>)>,
         text: &'a str,
         keys: &KeySpans,
+        warnings: &'a RefCell<Vec<CaseWarning>>,
     ) -> Self {
         let entries = raw
             .into_iter()
@@ -369,7 +395,17 @@ impl<'a> Table<'a> {
                     .iter()
                     .find(|(p, _, _, _, _)| *p == key)
                     .map(|(_, _, ks, _, _)| location(text, ks.start));
-                (k, Entry { key, written, key_at, at: Some(location(text, span.start)), value: v.get_ref() })
+                (
+                    k,
+                    Entry {
+                        key,
+                        warnings,
+                        written,
+                        key_at,
+                        at: Some(location(text, span.start)),
+                        value: v.get_ref(),
+                    },
+                )
             })
             .collect();
         Table { name, entries }
@@ -439,7 +475,9 @@ pub fn parse_case_table(table: &toml::Table, base_dir: &Path) -> Result<Case, Ca
         at: None,
         message: format!("the case cannot be written as TOML: {e}"),
     })?;
-    parse_case(&text, base_dir).map_err(CaseError::without_location)
+    let mut case = parse_case(&text, base_dir).map_err(CaseError::without_location)?;
+    case.warnings = case.warnings.into_iter().map(CaseWarning::without_location).collect();
+    Ok(case)
 }
 
 /// [`parse_case`] with the polyline file read by `read_file` (given the resolved path) instead
@@ -453,14 +491,17 @@ pub fn parse_case_with(
     read_file: &dyn Fn(&Path) -> std::io::Result<String>,
 ) -> Result<Case, CaseError> {
     let (raw, keys) = deserialize_raw(text)?;
-    fn table<'a>(
+    let warnings = RefCell::new(Vec::new());
+    fn table_of<'a>(
         name: &'static str,
         entries: Option<Vec<(&'static str, &'a Spanned<toml::Value>)>>,
         text: &'a str,
         keys: &KeySpans,
+        warnings: &'a RefCell<Vec<CaseWarning>>,
     ) -> Table<'a> {
-        Table::new(name, entries.unwrap_or_default(), text, keys)
+        Table::new(name, entries.unwrap_or_default(), text, keys, warnings)
     }
+    let table = |name, entries| table_of(name, entries, text, &keys, &warnings);
     let need = |name: &str, present: bool, why: &str| -> Result<(), CaseError> {
         if present { Ok(()) } else { Err(CaseError::MissingTable { table: name.into(), why: why.into() }) }
     };
@@ -468,11 +509,11 @@ pub fn parse_case_with(
     need("elasticity", raw.elasticity.is_some(), "every case needs the bending stiffness")?;
     need("load", raw.load.is_some(), "every case needs a load")?;
 
-    let fil = table("filament", raw.filament.as_ref().map(|t| t.get_ref().entries()), text, &keys);
-    let ela = table("elasticity", raw.elasticity.as_ref().map(|t| t.get_ref().entries()), text, &keys);
-    let flu = table("fluid", raw.fluid.as_ref().map(|t| t.get_ref().entries()), text, &keys);
-    let lod = table("load", raw.load.as_ref().map(|t| t.get_ref().entries()), text, &keys);
-    let hyd = table("hydrodynamics", raw.hydrodynamics.as_ref().map(|t| t.get_ref().entries()), text, &keys);
+    let fil = table("filament", raw.filament.as_ref().map(|t| t.get_ref().entries()));
+    let ela = table("elasticity", raw.elasticity.as_ref().map(|t| t.get_ref().entries()));
+    let flu = table("fluid", raw.fluid.as_ref().map(|t| t.get_ref().entries()));
+    let lod = table("load", raw.load.as_ref().map(|t| t.get_ref().entries()));
+    let hyd = table("hydrodynamics", raw.hydrodynamics.as_ref().map(|t| t.get_ref().entries()));
 
     let filament = parse_filament(&fil, base_dir, read_file)?;
 
@@ -501,13 +542,63 @@ pub fn parse_case_with(
     }
 
     let hydrodynamics = parse_hydrodynamics(&hyd)?;
+    check_ranges(&fil, &filament);
     Ok(Case {
         filament,
         elasticity: Elasticity { bending_stiffness, twist_stiffness },
         viscosity,
         load,
         hydrodynamics,
+        warnings: std::mem::take(&mut *warnings.borrow_mut()),
     })
+}
+
+/// Largest helix radius, pitch or filament length taken without a warning: a filament above a
+/// metre is almost surely a unit mistake (a bare number read as metres).
+pub const MAX_PLAUSIBLE_LENGTH: f64 = 1.0;
+/// Thinnest filament radius taken without a warning (below the size of an atom).
+pub const MIN_PLAUSIBLE_FILAMENT_RADIUS: f64 = 1e-12;
+
+/// Warnings for values far outside the physical range of a filament.
+fn check_ranges(t: &Table<'_>, f: &Filament) {
+    let a = f.filament_radius();
+    if let Some(e) = t.get("filament_radius") {
+        if a < MIN_PLAUSIBLE_FILAMENT_RADIUS {
+            e.warn(format!(
+                "a filament radius of {} m is below {MIN_PLAUSIBLE_FILAMENT_RADIUS:e} m, smaller than an \
+                 atom; check the unit (e.g. \"10 nm\")",
+                crate::sweep::json_number(a)
+            ));
+        } else if a > MAX_PLAUSIBLE_LENGTH {
+            e.warn(format!(
+                "a filament radius of {} m is above {MAX_PLAUSIBLE_LENGTH} m; check the unit (e.g. \"10 nm\")",
+                crate::sweep::json_number(a)
+            ));
+        }
+    }
+    let lengths: Vec<(&str, &str, f64)> = match *f {
+        Filament::Helix { radius, pitch, extent, .. } => {
+            let mut v = vec![("radius", "helix radius", radius), ("pitch", "pitch", pitch.abs())];
+            if let HelixExtent::Length(l) = extent {
+                v.push(("length", "contour length", l));
+            }
+            v
+        }
+        Filament::Straight { length, .. } => vec![("length", "rod length", length)],
+        Filament::Ring { radius, .. } => vec![("radius", "ring radius", radius)],
+        Filament::Polyline { .. } => Vec::new(),
+    };
+    for (k, what, v) in lengths {
+        if let Some(e) = t.get(k)
+            && v > MAX_PLAUSIBLE_LENGTH
+        {
+            e.warn(format!(
+                "a {what} of {} m is above {MAX_PLAUSIBLE_LENGTH} m, far outside the range of a filament \
+                 (a flagellum is micrometres, a spring millimetres); check the unit (e.g. \"0.22 um\")",
+                crate::sweep::json_number(v)
+            ));
+        }
+    }
 }
 
 fn parse_filament(
@@ -579,7 +670,10 @@ fn parse_filament(
             let path = base_dir.join(&file);
             let text = read_file(&path)
                 .map_err(|e| CaseError::PolylineFile { path: path.clone(), message: e.to_string() })?;
-            let points = parse_polyline(&text, &path)?;
+            let (points, warning) = parse_polyline_warn(&text, &path)?;
+            if let Some(w) = warning {
+                pe.warn(w);
+            }
             if closed {
                 let written = t.get("closed").map_or("true", |e| e.written);
                 let bad = |msg: String| CaseError::InvalidValue {

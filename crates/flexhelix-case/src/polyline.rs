@@ -37,6 +37,18 @@ pub fn read_polyline(path: &Path) -> Result<Vec<[f64; 3]>, CaseError> {
 
 /// [`read_polyline`] on the text of the file; `path` only names it in errors.
 pub fn parse_polyline(text: &str, path: &Path) -> Result<Vec<[f64; 3]>, CaseError> {
+    parse_polyline_warn(text, path).map(|(p, _)| p)
+}
+
+/// Smallest and largest |coordinate| of a unitless polyline that look like micrometres.
+const MICRON_LIKE: (f64, f64) = (1e-3, 1e4);
+
+/// [`parse_polyline`], and a warning when the header gives no unit but every coordinate looks
+/// like micrometres: all nonzero |x| between 1e-3 and 1e4, written without a decimal exponent.
+pub(crate) fn parse_polyline_warn(
+    text: &str,
+    path: &Path,
+) -> Result<(Vec<[f64; 3]>, Option<String>), CaseError> {
     let header_err = |message: String| CaseError::PolylineHeader { path: path.to_path_buf(), message };
     let mut rdr = csv::ReaderBuilder::new()
         .has_headers(true)
@@ -89,6 +101,8 @@ pub fn parse_polyline(text: &str, path: &Path) -> Result<Vec<[f64; 3]>, CaseErro
 
     let mut points: Vec<[f64; 3]> = Vec::new();
     let mut prev_line = 0u64;
+    let unitless = units_of.iter().all(Option::is_none);
+    let mut exponent_written = false;
     for rec in rdr.records() {
         let rec =
             rec.map_err(|e| CaseError::PolylineFile { path: path.to_path_buf(), message: e.to_string() })?;
@@ -113,6 +127,7 @@ pub fn parse_polyline(text: &str, path: &Path) -> Result<Vec<[f64; 3]>, CaseErro
                 message: message.to_string(),
             };
             let x: f64 = cell.parse().map_err(|_| bad("is not a number"))?;
+            exponent_written |= cell.contains(['e', 'E']);
             if !x.is_finite() {
                 return Err(bad("is not a finite number"));
             }
@@ -140,5 +155,22 @@ pub fn parse_polyline(text: &str, path: &Path) -> Result<Vec<[f64; 3]>, CaseErro
             message: format!("a polyline needs at least 2 points, found {}", points.len()),
         });
     }
-    Ok(points)
+    let warning = (unitless && !exponent_written).then(|| micron_like(&points, path)).flatten();
+    Ok((points, warning))
+}
+
+/// The warning for unitless coordinates that look like micrometres, if they do.
+fn micron_like(points: &[[f64; 3]], path: &Path) -> Option<String> {
+    let mags: Vec<f64> = points.iter().flatten().map(|x| x.abs()).filter(|x| *x > 0.0).collect();
+    let lo = mags.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = mags.iter().copied().fold(0.0, f64::max);
+    (!mags.is_empty() && lo >= MICRON_LIKE.0 && hi <= MICRON_LIKE.1).then(|| {
+        format!(
+            "`{}` has no unit in its header (x,y,z), so its coordinates are read as metres ({} m to {} m); \
+             if they are micrometres, name the columns x_um,y_um,z_um (or x_m,y_m,z_m to confirm metres)",
+            path.display(),
+            crate::sweep::json_number(lo),
+            crate::sweep::json_number(hi)
+        )
+    })
 }

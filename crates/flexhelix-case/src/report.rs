@@ -24,6 +24,8 @@ pub struct SolveReport {
     /// Slender-body collocation, "point" or "averaged (8 points)" (null unless SBT was used).
     pub collocation: Option<String>,
     pub units: BTreeMap<&'static str, &'static str>,
+    /// The case as read: the tables of the case file, SI values, defaults filled in.
+    pub case: Case,
 }
 
 /// The helix as solved.
@@ -50,6 +52,7 @@ impl SolveReport {
             ("force", "N"),
             ("torque", "N m"),
             ("f, small_parameter, dz_over_length, turns", "1"),
+            ("case", "SI: m, m/s, rad/s, Pa s, N, N/m, N m^2, V/m or T, C m/V or A m/T"),
         ]);
         SolveReport {
             filament: FilamentReport {
@@ -73,6 +76,7 @@ impl SolveReport {
             segments: sol.segments,
             collocation: sol.segments.map(|_| case.hydrodynamics.collocation.describe()),
             units,
+            case: case.clone(),
         }
     }
 
@@ -97,9 +101,18 @@ pub struct ResistanceReport {
     pub resistance_matrix: [[f64; 6]; 6],
     pub order: [&'static str; 6],
     pub about: [f64; 3],
-    pub segments: usize,
-    pub collocation: String,
+    /// Slender-body segments (null for RFT).
+    pub segments: Option<usize>,
+    /// Slender-body collocation (null for RFT).
+    pub collocation: Option<String>,
     pub units: [[&'static str; 2]; 2],
+    /// The model that produced the matrix: "rft" or "sbt" (`hydrodynamics.model`).
+    pub model: String,
+    /// lambda reading of the RFT coefficients (used by "rft"; helices only).
+    pub rft_lambda: String,
+    /// The case's warnings, and a note when an entry is zero only because the model leaves it
+    /// out (a straight filament spinning about its own axis).
+    pub warnings: Vec<String>,
 }
 
 /// The `stiffness --json` document (`bending_stiffness`, `twist_stiffness` in N m^2).

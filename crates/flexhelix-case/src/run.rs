@@ -25,7 +25,45 @@ pub enum Error {
     /// A result that should not happen (a non-finite number): please report the case.
     #[error("{0}")]
     Internal(String),
+    /// [`Options::strict`]: the run produced warnings, and strict mode makes each an error.
+    #[error("strict mode: {} warning{} treated as error{}: {}", .0.len(), plural(.0.len()), plural(.0.len()), .0.join("; "))]
+    Strict(Vec<String>),
 }
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
+/// How a case is run, the same for the command line, sweeps and the Python bindings.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Options {
+    /// Every warning (the case's own, and the solver's) is an error ([`Error::Strict`]): the
+    /// command line's `--strict`, Python's `strict=True`.
+    pub strict: bool,
+}
+
+impl Options {
+    pub const STRICT: Options = Options { strict: true };
+
+    /// `Ok(())`, or in strict mode [`Error::Strict`] if there is any warning.
+    ///
+    /// # Errors
+    /// [`Error::Strict`] with every warning.
+    pub fn check(&self, warnings: &[String]) -> Result<(), Error> {
+        if self.strict && !warnings.is_empty() {
+            return Err(Error::Strict(warnings.to_vec()));
+        }
+        Ok(())
+    }
+}
+
+/// The case's own warnings, as text, ahead of `more`.
+fn with_case_warnings(case: &Case, more: Vec<String>) -> Vec<String> {
+    case.warnings.iter().map(ToString::to_string).chain(more).collect()
+}
+
+/// |dz/L| above this is a warning of its own: the extension is longer than the filament.
+pub const MAX_PLAUSIBLE_DZ_OVER_L: f64 = 1.0;
 
 impl From<CaseError> for Error {
     fn from(e: CaseError) -> Self {
@@ -54,14 +92,34 @@ pub struct Solved {
 /// [`Error::Invalid`] with a keyed message for anything the library refuses;
 /// [`Error::Internal`] for a non-finite result.
 pub fn solve(case: &Case) -> Result<Solved, Error> {
+    solve_with(case, Options::default())
+}
+
+/// [`solve`] with [`Options`].
+///
+/// # Errors
+/// As [`solve`], and [`Error::Strict`].
+pub fn solve_with(case: &Case, options: Options) -> Result<Solved, Error> {
     let problem = build::problem(case).map_err(Error::Invalid)?;
     let solution = problem.solve().map_err(|e| Error::Invalid(problem_error(case, &e)))?;
-    let report = SolveReport::new(case, &problem, &solution);
+    let mut report = SolveReport::new(case, &problem, &solution);
     if let Some(v) = report.non_finite() {
         return Err(Error::Internal(format!(
             "internal error: a result is not finite ({v}); please report this case"
         )));
     }
+    let mut more = Vec::new();
+    let dz_l = report.extension.dz_over_length;
+    if dz_l.abs() > MAX_PLAUSIBLE_DZ_OVER_L {
+        more.push(format!(
+            "dz/L = {}: the extension is longer than the filament, far outside linear theory (it needs \
+             |dz/L| << 1); check the units of the inputs (a bare number is SI)",
+            crate::sweep::json_number(dz_l)
+        ));
+    }
+    more.append(&mut report.warnings);
+    report.warnings = with_case_warnings(case, more);
+    options.check(&report.warnings)?;
     Ok(Solved { problem, solution, report })
 }
 
@@ -70,6 +128,14 @@ pub fn solve(case: &Case) -> Result<Solved, Error> {
 /// # Errors
 /// As [`solve`].
 pub fn resistance(case: &Case) -> Result<ResistanceReport, Error> {
+    resistance_with(case, Options::default())
+}
+
+/// [`resistance`] with [`Options`].
+///
+/// # Errors
+/// As [`solve`], and [`Error::Strict`].
+pub fn resistance_with(case: &Case, options: Options) -> Result<ResistanceReport, Error> {
     let eta = case.viscosity.ok_or_else(|| {
         Error::Invalid(
             "fluid.viscosity is required for the resistance matrix; add [fluid] viscosity = \"1 mPa s\" or similar"
@@ -78,7 +144,7 @@ pub fn resistance(case: &Case) -> Result<ResistanceReport, Error> {
     })?;
     let (shape, a) = build::shape(case).map_err(Error::Invalid)?;
     let h = &case.hydrodynamics;
-    let model = Model::Sbt { segments: h.segments, collocation: h.collocation };
+    let model = build::model(case);
     let about = [0.0; 3];
     let r = model.resistance_matrix(&shape, a, eta, h.rft_lambda, about).map_err(|e| {
         Error::Invalid(match e {
@@ -91,14 +157,48 @@ pub fn resistance(case: &Case) -> Result<ResistanceReport, Error> {
             "internal error: the resistance matrix is not finite; please report this case".into(),
         ));
     }
-    Ok(ResistanceReport {
+    let mut more = Vec::new();
+    if let Some(w) = rotlet_warning(&r.matrix, &model) {
+        more.push(w);
+    }
+    let report = ResistanceReport {
         resistance_matrix: r.matrix,
         order: ["Ux", "Uy", "Uz", "Wx", "Wy", "Wz"],
         about,
-        segments: r.segments.unwrap_or(0),
-        collocation: h.collocation.describe(),
+        segments: r.segments,
+        collocation: r.segments.map(|_| h.collocation.describe()),
         units: [["N s/m", "N s"], ["N s", "N m s"]],
-    })
+        model: model.kind().name().into(),
+        rft_lambda: h.rft_lambda.name().into(),
+        warnings: with_case_warnings(case, more),
+    };
+    options.check(&report.warnings)?;
+    Ok(report)
+}
+
+/// A rotational diagonal entry of R that is zero (relative to the largest one): the filament
+/// spinning about an axis along which it is straight, e.g. a straight rod about its own axis.
+/// Neither RFT nor the paper's slender-body theory has a rotlet, so that torque is missing, not
+/// zero; say so.
+fn rotlet_warning(m: &[[f64; 6]; 6], model: &Model) -> Option<String> {
+    let largest = (3..6).map(|i| m[i][i].abs()).fold(0.0, f64::max);
+    let axes = ["Wx", "Wy", "Wz"];
+    let zero: Vec<&str> = (3..6).filter(|&i| m[i][i].abs() <= 1e-9 * largest).map(|i| axes[i - 3]).collect();
+    if zero.is_empty() || largest == 0.0 {
+        return None;
+    }
+    let which = match model.kind() {
+        ModelKind::Rft => "resistive-force theory (Eq. 9) has no torque per length",
+        ModelKind::Sbt => {
+            "the paper's slender-body theory (Stokeslets and doublets, Eqs. 17-20) has no rotlet"
+        }
+    };
+    Some(format!(
+        "the torque for spinning about {} is zero because {which}: the filament is straight along that \
+         axis, so it feels only the rotlet torque of its own spin, 4 pi eta a^2 per length (a cylinder), \
+         which this model leaves out; the entry is missing, not zero",
+        zero.join(", ")
+    ))
 }
 
 /// The bending stiffness for which the case's |dz(L)| matches an observation (C/A kept).
@@ -106,6 +206,14 @@ pub fn resistance(case: &Case) -> Result<ResistanceReport, Error> {
 /// # Errors
 /// As [`solve`], and the inverse problem's own ([`InverseError`], reworded).
 pub fn stiffness(case: &Case, obs: Observation) -> Result<StiffnessReport, Error> {
+    stiffness_with(case, obs, Options::default())
+}
+
+/// [`stiffness`] with [`Options`].
+///
+/// # Errors
+/// As [`stiffness`], and [`Error::Strict`].
+pub fn stiffness_with(case: &Case, obs: Observation, options: Options) -> Result<StiffnessReport, Error> {
     let problem = build::problem(case).map_err(Error::Invalid)?;
     let unit = match obs {
         Observation::Extension(_) => "m",
@@ -122,12 +230,14 @@ pub fn stiffness(case: &Case, obs: Observation) -> Result<StiffnessReport, Error
         e @ InverseError::Mismatch { .. } => Error::Internal(e.to_string()),
         e => Error::Invalid(e.to_string()),
     })?;
-    let r = StiffnessReport::new(case, &problem, obs, unit, &fit);
+    let mut r = StiffnessReport::new(case, &problem, obs, unit, &fit);
     if let Some(v) =
         [r.bending_stiffness, r.twist_stiffness, r.dz, r.small_parameter].into_iter().find(|v| !v.is_finite())
     {
         return Err(Error::Internal(format!("internal error: a result is not finite ({v})")));
     }
+    r.warnings = with_case_warnings(case, std::mem::take(&mut r.warnings));
+    options.check(&r.warnings)?;
     Ok(r)
 }
 

@@ -269,7 +269,13 @@ pub fn case_reference() -> String {
          (`\"0.22 um\"`, `\"1 mPa s\"`, `\"100 Hz\"`, `\"3.5 pN um^2\"`) or a bare number in SI. `Hz` means \
          revolutions per second (omega = 2 pi f). Unknown keys, missing keys, keys that do not belong to \
          the chosen shape or load kind, and values of the wrong dimension are errors that name the key \
-         (exit code 2).\n",
+         (exit code 2).\n\n\
+         Warnings (in the human output, the JSON `warnings` and a sweep's `warnings` column): every bare \
+         number for a dimensional key, which is read as SI (`filament.radius = 0.2: read as 0.2 m ...; \
+         write \"0.2 um\" if you meant micrometres`); a helix radius, pitch or length above 1 m or a \
+         filament radius below 1e-12 m; a polyline file without units whose coordinates look like \
+         micrometres; a result with |dz/L| > 1. `flexhelix --strict` (Python: `strict=True`) makes every \
+         warning an error (exit code 2).\n",
         TABLES.iter().map(|t| format!("`[{t}]`")).collect::<Vec<_>>().join(", ")
     );
     let _ = writeln!(s, "Shapes: {}. Load kinds: {}.\n", list(SHAPES), list(LOAD_KINDS));

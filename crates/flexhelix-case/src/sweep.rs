@@ -45,8 +45,9 @@ pub const REPORT_PREFIX: &str = "report.";
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweptValue {
     pub value: toml::Value,
-    /// As written into the case: the string itself for strings (`0.5 um`), `{:e}` + SI unit for
-    /// range values (`5e-7 m`), numbers as serde_json writes them.
+    /// As written into the case: the string itself for strings (`0.5 um`), the shortest decimal
+    /// that reads back as the value + SI unit for range values (`5e-7 m`, `1e-8 m`), numbers as
+    /// serde_json writes them (shortest round-trip).
     pub cell: String,
 }
 
@@ -72,6 +73,8 @@ pub struct Sweep {
     pub zip: bool,
     /// FNV-1a 64 of the base file and of every key and value: shards of one sweep agree on it.
     pub fingerprint: String,
+    /// How each case runs ([`crate::run::Options::strict`]: warnings fail the case).
+    pub options: crate::run::Options,
 }
 
 fn user(msg: impl Into<String>) -> Error {
@@ -289,7 +292,16 @@ pub fn parse_sweep(text: &str, dir: &Path) -> Result<Sweep, Error> {
             h.write(v.value.to_string().as_bytes());
         }
     }
-    Ok(Sweep { base, base_path, base_dir, base_table, keys, zip, fingerprint: format!("{:016x}", h.0) })
+    Ok(Sweep {
+        base,
+        base_path,
+        base_dir,
+        base_table,
+        keys,
+        zip,
+        fingerprint: format!("{:016x}", h.0),
+        options: crate::run::Options::default(),
+    })
 }
 
 /// FNV-1a, 64 bit: a stable fingerprint (std's hasher is not stable across releases).
@@ -434,11 +446,14 @@ fn parse_range(ck: &CaseKey, t: &toml::Table) -> Result<Vec<SweptValue>, Error> 
             None
         }
     };
-    if log && !(from > 0.0 && to > 0.0) {
+    if log && (from * to).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return Err(user(format!(
-            "[sweep] {key}: log = true needs positive ends, got from = {fw}, to = {tw}"
+            "[sweep] {key}: log = true needs two nonzero ends of the same sign (both positive, or both \
+             negative such as left-handed pitches), got from = {fw}, to = {tw}"
         )));
     }
+    // Bare-number ends stay bare numbers in the cases, so each case warns that they are SI.
+    let bare = dfrom.is_none() && dto.is_none();
     let grid = grid(from, to, steps, log);
     grid.into_iter()
         .map(|x| match (ck.value, dim) {
@@ -450,19 +465,19 @@ fn parse_range(ck: &CaseKey, t: &toml::Table) -> Result<Vec<SweptValue>, Error> 
                 let i = r as i64;
                 Ok(SweptValue { value: toml::Value::Integer(i), cell: i.to_string() })
             }
-            (_, Some(d)) => quantity_value(key, x, d),
+            (_, Some(d)) if !bare => quantity_value(key, x, d),
             _ => Ok(SweptValue { value: toml::Value::Float(x), cell: json_number(x) }),
         })
         .collect()
 }
 
-/// `x` (SI) as a unit string that parses back to the same f64 bits: `{:e}` digits are shortest
-/// round-trip and the SI unit has factor 1.
+/// `x` (SI) as a unit string that parses back to the same f64 bits: the shortest round-trip
+/// digits and the SI unit, whose factor is 1.
 fn quantity_value(key: &str, x: f64, d: Dimension) -> Result<SweptValue, Error> {
     let unit = si_unit(d).ok_or_else(|| {
         user(format!("[sweep] {key}: no SI unit for {} (internal)", units::dimension_name(d)))
     })?;
-    let s = format!("{x:e} {unit}");
+    let s = format!("{} {unit}", json_number(x));
     match units::parse_quantity(&s) {
         Ok(q) if q.value.to_bits() == x.to_bits() && q.dim == d => {
             Ok(SweptValue { value: toml::Value::String(s.clone()), cell: s })
@@ -472,12 +487,15 @@ fn quantity_value(key: &str, x: f64, d: Dimension) -> Result<SweptValue, Error> 
 }
 
 /// `steps` values from `from` to `to`: linear x_i = from (1 - u) + to u, or logarithmic
-/// x_i = from exp(u ln(to/from)), u = i/(steps - 1); both ends exactly `from` and `to`.
+/// x_i = from exp(u ln(to/from)) (ends of one sign), u = i/(steps - 1); both ends exactly `from`
+/// and `to`. Each inner value is the shortest decimal within the rounding error of its formula
+/// ([`shortest_near`]), so 1e-8 comes out as 1e-8, not 9.999999999999999e-9.
 pub fn grid(from: f64, to: f64, steps: usize, log: bool) -> Vec<f64> {
     if steps == 1 {
         return vec![from];
     }
     let last = steps - 1;
+    let eps = f64::EPSILON;
     (0..steps)
         .map(|i| {
             if i == 0 {
@@ -487,9 +505,31 @@ pub fn grid(from: f64, to: f64, steps: usize, log: bool) -> Vec<f64> {
                 return to;
             }
             let u = i as f64 / last as f64;
-            if log { from * ((to / from).ln() * u).exp() } else { from * (1.0 - u) + to * u }
+            if log {
+                let ln = (to / from).ln();
+                let x = from * (ln * u).exp();
+                shortest_near(x, 4.0 * eps * (1.0 + ln.abs()) * x.abs())
+            } else {
+                let x = from * (1.0 - u) + to * u;
+                shortest_near(x, 4.0 * eps * from.abs().max(to.abs()))
+            }
         })
         .collect()
+}
+
+/// The number with the fewest significant digits within `tol` of `x` (x itself if none is).
+pub fn shortest_near(x: f64, tol: f64) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    for digits in 0..17 {
+        if let Ok(y) = format!("{x:.digits$e}").parse::<f64>()
+            && (y - x).abs() <= tol
+        {
+            return y;
+        }
+    }
+    x
 }
 
 impl Sweep {
@@ -549,8 +589,10 @@ impl Sweep {
 
     fn solve_case(&self, index: usize) -> Result<Vec<(String, String)>, String> {
         let text = self.case_text(index)?;
-        let c = parse_case(&text, &self.base_dir).map_err(|e| e.without_location().to_string())?;
-        let solved = crate::run::solve(&c).map_err(|e| e.to_string())?;
+        let mut c = parse_case(&text, &self.base_dir).map_err(|e| e.without_location().to_string())?;
+        // The case text is generated: its line numbers mean nothing to the user.
+        c.warnings = c.warnings.into_iter().map(crate::CaseWarning::without_location).collect();
+        let solved = crate::run::solve_with(&c, self.options).map_err(|e| e.to_string())?;
         flatten_report(&solved.report).map_err(|e| format!("internal error flattening the report: {e}"))
     }
 }
@@ -566,7 +608,8 @@ fn rename(report: Vec<(String, String)>, swept: &[&str]) -> Vec<(String, String)
 // ---------------------------------------------------------------------------------------------
 // Flattening the solve report.
 
-/// The `solve --json` document as (dotted name, text) in document order: objects give
+/// The `solve --json` document as (dotted name, text) in document order, without `case` (the
+/// swept values and sweep.json's `base` already say what was solved): objects give
 /// `a.b`, arrays `a.0`, `a.1`, ...; an array of strings (or an empty array) is one column joined
 /// with "; "; null is empty; numbers are written as serde_json writes them.
 ///
@@ -582,6 +625,8 @@ pub fn flatten_report(report: &SolveReport) -> Result<Vec<(String, String)>, ser
     de.end()?;
     paths
         .into_iter()
+        // The case as read is the base file with the swept values: already in the table.
+        .filter(|p| p.first().is_none_or(|k| k != "case"))
         .map(|p| {
             let pointer: String =
                 p.iter().map(|s| format!("/{}", s.replace('~', "~0").replace('/', "~1"))).collect();

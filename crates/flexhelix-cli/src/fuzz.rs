@@ -267,7 +267,7 @@ mod tests {
         for (name, text) in SHIPPED_CASES {
             match case_and_solve(text.as_bytes()) {
                 Outcome::Solved(r) => assert!(r.extension.dz.is_finite(), "{name}"),
-                Outcome::Resistance(r) => assert!(r.segments > 0, "{name}"),
+                Outcome::Resistance(r) => assert!(r.resistance_matrix[0][0] > 0.0, "{name}"),
                 Outcome::Skipped(why) => assert!(text.contains("\"sbt\""), "{name} skipped: {why}"),
                 Outcome::Rejected(e) => panic!("{name}: {e}"),
             }

@@ -15,6 +15,10 @@ use std::process::ExitCode;
     about = "Deformation of a flexible helical filament by flow and fields (Kim & Powers 2005)"
 )]
 struct Cli {
+    /// Treat every warning (a bare number read as SI, a value outside the physical range, a
+    /// result outside linear theory) as an error: exit code 2.
+    #[arg(long, global = true)]
+    strict: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -78,6 +82,7 @@ enum Command {
         force: bool,
     },
     /// Bending stiffness A for which a case's |dz(L)| equals an observed extension (C/A kept).
+    #[command(group(clap::ArgGroup::new("observation").required(true).multiple(false).args(["extension", "slope"])))]
     #[command(after_help = "Units of --slope: s (m per m/s) for axial-flow, m s or um/Hz for rotation, \
 m^2/N for weight, m/N for end-force.\nExamples:\n  flexhelix stiffness cases/open-coil-rotation.toml --extension 0.2um\n  \
 flexhelix stiffness cases/close-coil-axial-flow.toml --slope 0.05s --json")]
@@ -85,16 +90,10 @@ flexhelix stiffness cases/close-coil-axial-flow.toml --slope 0.05s --json")]
         /// Case file (TOML); its bending stiffness only sets C/A.
         case: PathBuf,
         /// Observed |dz(L)| (a length, e.g. 0.2um).
-        #[arg(
-            long,
-            value_name = "LEN",
-            required_unless_present = "slope",
-            conflicts_with = "slope",
-            allow_hyphen_values = true
-        )]
+        #[arg(long, value_name = "LEN", group = "observation", allow_hyphen_values = true)]
         extension: Option<String>,
         /// Observed extension per unit load (e.g. 0.05s per m/s of flow).
-        #[arg(long, value_name = "VALUE", allow_hyphen_values = true)]
+        #[arg(long, value_name = "VALUE", group = "observation", allow_hyphen_values = true)]
         slope: Option<String>,
         /// Print the JSON document instead of the summary.
         #[arg(long)]
@@ -137,10 +136,11 @@ A sweep file:\n  base = \"../cases/open-coil-rotation.toml\"   # relative to the
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
+    let options = flexhelix_case::Options { strict: cli.strict };
     match cli.command {
         Command::Solve { case, json, profile, samples } => {
             let c = read_case(&case)?;
-            let solved = flexhelix_case::run::solve(&c).map_err(|e| case_error(&case, e))?;
+            let solved = flexhelix_case::run::solve_with(&c, options).map_err(|e| case_error(&case, e))?;
             let (problem, report) = (&solved.problem, &solved.report);
             if let Some(path) = profile {
                 let bytes = solve::profile_csv(&solved.solution, samples as usize)?;
@@ -154,7 +154,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Resistance { case, json } => {
             let c = read_case(&case)?;
-            let report = flexhelix_case::run::resistance(&c).map_err(|e| case_error(&case, e))?;
+            let report =
+                flexhelix_case::run::resistance_with(&c, options).map_err(|e| case_error(&case, e))?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
             } else {
@@ -163,7 +164,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Cases { name: None } => {
             for (name, text) in SHIPPED_CASES {
-                println!("{:<28} {}", name.trim_end_matches(".toml"), summary_line(text));
+                let name = name.trim_end_matches(".toml");
+                // Whole first sentences, wrapped under the description column.
+                for (i, line) in wrap(&summary_line(text), 72).iter().enumerate() {
+                    println!("{:<28} {line}", if i == 0 { name } else { "" });
+                }
             }
             println!("\nThe same files are in cases/ of the source tree; `flexhelix cases NAME` prints one.");
         }
@@ -178,16 +183,33 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::CaseReference => print!("{}", flexhelix_case::case_reference()),
         Command::Stiffness { case, extension, slope, json } => {
-            stiffness::run(&stiffness::StiffnessArgs { case, extension, slope, json })?;
+            stiffness::run(&stiffness::StiffnessArgs { case, extension, slope, json, options })?;
         }
         Command::Sweep { sweep, merge, out, shard, force, quiet } => {
-            sweep::run(&sweep::SweepArgs { sweep, merge, out, shard, force, quiet })?;
+            sweep::run(&sweep::SweepArgs { sweep, merge, out, shard, force, quiet, options })?;
         }
         Command::Reproduce { out, json, quiet, force } => {
             reproduce::run(&reproduce::ReproduceArgs { out, json, quiet, force })?;
         }
     }
     Ok(())
+}
+
+/// `text` in lines of at most `width` characters (words longer than that stand alone).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let cur = lines.last_mut().expect("one line");
+        if !cur.is_empty() && cur.len() + 1 + word.len() > width {
+            lines.push(word.to_string());
+        } else {
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+        }
+    }
+    lines
 }
 
 fn main() -> ExitCode {

@@ -56,7 +56,12 @@ pub fn summary(case: &Case, p: &Problem, r: &SolveReport) -> String {
         sig(r.extension.dz_over_length),
         sig(r.extension.f)
     );
-    let _ = writeln!(s, "           small parameter = {}", sig(r.small_parameter));
+    let _ = writeln!(
+        s,
+        "           small parameter = {} ({}: the scale of dz/L; linear theory needs it << 1)",
+        sig(r.small_parameter),
+        small_parameter_definition(&case.load)
+    );
     if case.load.is_hydrodynamic() {
         let _ = writeln!(s, "fluid on filament: force {}", vec(r.hydrodynamic_force, "N"));
         let _ =
@@ -105,6 +110,18 @@ pub fn profile_csv(sol: &Solution, samples: usize) -> anyhow::Result<Vec<u8>> {
         w.write_record(row.iter().map(|x| format!("{x:e}")))?;
     }
     w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
+}
+
+/// The small parameter of a load, the scale of dz/L (`Problem::extension_scale`): e.g.
+/// `zeta_par omega R^3 L / A` for rotation.
+pub fn small_parameter_definition(load: &Load) -> &'static str {
+    match load {
+        Load::AxialFlow { .. } => "zeta_par v R^2 L / A",
+        Load::Rotation { .. } => "zeta_par omega R^3 L / A",
+        Load::Weight { .. } => "w R^2 L / A",
+        Load::Field { .. } => "chi_a E^2 R^2 / A",
+        Load::EndForce { .. } => "F R^2 / A",
+    }
 }
 
 /// One line with the load and its units.

@@ -7,9 +7,9 @@
 use crate::output::{UserError, case_error, read_case, si, sig};
 use flexhelix::LoadCase;
 use flexhelix::inverse::{Observation, slope_unit};
-use flexhelix::units::{Dimension, parse_as};
-use flexhelix_case::Case;
+use flexhelix::units::{Dimension, is_bare_number, parse_as};
 use flexhelix_case::report::StiffnessReport;
+use flexhelix_case::{Case, CaseWarning, bare_number};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -22,6 +22,7 @@ pub struct StiffnessArgs {
     /// Observed extension per unit load (see the module docs for the units).
     pub slope: Option<String>,
     pub json: bool,
+    pub options: flexhelix_case::Options,
 }
 
 /// Dimension and unit name of `--slope` for `load`.
@@ -33,6 +34,33 @@ pub fn slope_dimension(load: &LoadCase) -> Result<(Dimension, &'static str), Use
 
 /// Read `--extension` or `--slope` for `load`.
 pub fn parse_observation(
+    extension: Option<&str>,
+    slope: Option<&str>,
+    load: &LoadCase,
+) -> Result<Observation, UserError> {
+    parse_observation_warn(extension, slope, load).map(|(o, _)| o)
+}
+
+/// [`parse_observation`], and the warning for a bare number (read as SI).
+pub fn parse_observation_warn(
+    extension: Option<&str>,
+    slope: Option<&str>,
+    load: &LoadCase,
+) -> Result<(Observation, Option<CaseWarning>), UserError> {
+    let obs = parse_observation_inner(extension, slope, load)?;
+    let warning = match (extension, slope, obs) {
+        (Some(t), _, Observation::Extension(v)) if is_bare_number(t) => {
+            Some(bare_number("--extension", t, v, Dimension::LENGTH, None))
+        }
+        (_, Some(t), Observation::Slope(v)) if is_bare_number(t) => {
+            Some(bare_number("--slope", t, v, slope_dimension(load)?.0, None))
+        }
+        _ => None,
+    };
+    Ok((obs, warning.map(|w| CaseWarning { subject: w.subject.replace(" = ", " "), ..w })))
+}
+
+fn parse_observation_inner(
     extension: Option<&str>,
     slope: Option<&str>,
     load: &LoadCase,
@@ -107,11 +135,15 @@ pub fn summary(c: &Case, r: &StiffnessReport) -> String {
 
 /// Run `flexhelix stiffness`.
 pub fn run(args: &StiffnessArgs) -> anyhow::Result<()> {
-    let c = read_case(&args.case)?;
+    let mut c = read_case(&args.case)?;
     let problem =
         flexhelix_case::problem(&c).map_err(|e| UserError(format!("{}: {e}", args.case.display())))?;
-    let obs = parse_observation(args.extension.as_deref(), args.slope.as_deref(), &problem.load)?;
-    let r = flexhelix_case::run::stiffness(&c, obs).map_err(|e| case_error(&args.case, e))?;
+    let (obs, warning) =
+        parse_observation_warn(args.extension.as_deref(), args.slope.as_deref(), &problem.load)?;
+    // A warning about the observation is a warning about this run's input, like the case's own.
+    c.warnings.extend(warning);
+    let r =
+        flexhelix_case::run::stiffness_with(&c, obs, args.options).map_err(|e| case_error(&args.case, e))?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {

@@ -29,6 +29,8 @@ pub struct SweepArgs {
     pub shard: Option<String>,
     pub force: bool,
     pub quiet: bool,
+    /// `--strict`: a case with a warning fails (its message in the `error` column).
+    pub options: flexhelix_case::Options,
 }
 
 fn user(msg: impl Into<String>) -> UserError {
@@ -55,7 +57,8 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
                 Some(s) => parse_shard(s).map_err(|e| user(e.to_string()))?,
                 None => Shard::ALL,
             };
-            let sweep = load_sweep(path).map_err(|e| user(e.to_string()))?;
+            let mut sweep = load_sweep(path).map_err(|e| user(e.to_string()))?;
+            sweep.options = args.options;
             crate::output::prepare_dir(&args.out, args.force)?;
             let total = sweep.cases();
             let indices: Vec<usize> = (0..total).filter(|i| shard.contains(*i)).collect();
@@ -117,6 +120,32 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         args.out.display(),
         start.elapsed().as_secs_f64()
     );
+    let warned: Vec<&str> = rows
+        .iter()
+        .filter_map(|r| r.report.iter().find(|(k, _)| k == "warnings").map(|(_, v)| v.as_str()))
+        .filter(|w| !w.is_empty())
+        .collect();
+    if !warned.is_empty() {
+        let mut distinct: Vec<&str> = Vec::new();
+        for w in warned.iter().flat_map(|w| w.split("; ")) {
+            if !distinct.contains(&w) {
+                distinct.push(w);
+            }
+        }
+        eprintln!(
+            "{} of {} cases have warnings (column `warnings` of {}){}",
+            warned.len(),
+            rows.len(),
+            args.out.join(RESULTS).display(),
+            if args.options.strict { "" } else { "; --strict makes them errors" }
+        );
+        for w in distinct.iter().take(5) {
+            eprintln!("WARNING: {w}");
+        }
+        if distinct.len() > 5 {
+            eprintln!("... and {} more distinct warnings", distinct.len() - 5);
+        }
+    }
     if summary.failed > 0 {
         eprintln!(
             "{} of {} cases failed; their messages are in the `error` column of {}",
@@ -124,6 +153,16 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
             rows.len(),
             args.out.join(RESULTS).display()
         );
+    }
+    let strict_failures = rows.iter().filter(|r| r.error.starts_with("strict mode:")).count();
+    if strict_failures > 0 {
+        return Err(user(format!(
+            "--strict: {strict_failures} of {} cases had warnings, which strict mode makes errors (the `error` \
+             column of {})",
+            rows.len(),
+            args.out.join(RESULTS).display()
+        ))
+        .into());
     }
     Ok(())
 }
