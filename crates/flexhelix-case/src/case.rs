@@ -4,6 +4,7 @@ use crate::warning::CaseWarning;
 use flexhelix::LineOfAction;
 use flexhelix::RftLambda;
 use flexhelix::hydro::ModelKind;
+use flexhelix::hydro::keller_rubinow::{DEFAULT_TOLERANCE, Ends};
 use flexhelix::hydro::sbt::Collocation;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
@@ -98,6 +99,13 @@ pub struct Hydrodynamics {
     pub collocation: Collocation,
     /// User-given RFT coefficients (zeta_perp, zeta_par), N s/m^2; `None` = Eqs. (10)-(11).
     pub rft_coefficients: Option<(f64, f64)>,
+    /// Keller-Rubinow end treatment; `None` = caps of 5 a.
+    pub ends: Option<Ends>,
+    /// Keller-Rubinow panels and nodes per panel; `None` = automatic.
+    pub panels: Option<usize>,
+    pub order: Option<usize>,
+    /// Keller-Rubinow target accuracy of the automatic resolution.
+    pub tolerance: f64,
 }
 
 impl Default for Hydrodynamics {
@@ -108,6 +116,10 @@ impl Default for Hydrodynamics {
             segments: None,
             collocation: Collocation::Point,
             rft_coefficients: None,
+            ends: None,
+            panels: None,
+            order: None,
+            tolerance: DEFAULT_TOLERANCE,
         }
     }
 }
@@ -166,7 +178,11 @@ impl Serialize for Case {
         )?;
         m.serialize_entry("fluid", &Ordered(vec![("viscosity", self.viscosity)]))?;
         m.serialize_entry("load", &self.load)?;
-        m.serialize_entry("hydrodynamics", &self.hydrodynamics)?;
+        // The default end treatment (caps of 5 a) depends on the filament: fill it in here.
+        let mut hydrodynamics = self.hydrodynamics.clone();
+        hydrodynamics.ends =
+            Some(hydrodynamics.ends.unwrap_or_else(|| Ends::default_cap(self.filament.filament_radius())));
+        m.serialize_entry("hydrodynamics", &hydrodynamics)?;
         m.end()
     }
 }
@@ -261,6 +277,11 @@ impl Serialize for Load {
 
 impl Serialize for Hydrodynamics {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (ends, cap_length) = match self.ends {
+            None => ("cap", V::Null),
+            Some(Ends::Cap { length }) => ("cap", V::Num(length)),
+            Some(Ends::Spheroid) => ("spheroid", V::Null),
+        };
         let (zp, zq) = match self.rft_coefficients {
             Some((p, q)) => (V::Num(p), V::Num(q)),
             None => (V::Null, V::Null),
@@ -272,6 +293,12 @@ impl Serialize for Hydrodynamics {
             ("collocation", V::Str(self.collocation.name())),
             ("zeta_perp", zp),
             ("zeta_par", zq),
+            // Keller-Rubinow: the end treatment with its default filled in (caps of 5 a).
+            ("ends", V::Str(ends)),
+            ("cap_length", cap_length),
+            ("panels", self.panels.map_or(V::Null, V::Int)),
+            ("order", self.order.map_or(V::Null, V::Int)),
+            ("tolerance", V::Num(self.tolerance)),
         ])
         .serialize(s)
     }

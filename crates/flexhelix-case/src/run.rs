@@ -165,8 +165,8 @@ pub fn resistance_with(case: &Case, options: Options) -> Result<ResistanceReport
         resistance_matrix: r.matrix,
         order: ["Ux", "Uy", "Uz", "Wx", "Wy", "Wz"],
         about,
-        segments: r.segments,
-        collocation: r.segments.map(|_| h.collocation.describe()),
+        segments: r.resolution.segments(),
+        collocation: r.resolution.segments().map(|_| h.collocation.describe()),
         units: [["N s/m", "N s"], ["N s", "N m s"]],
         model: model.kind().name().into(),
         rft_lambda: h.rft_lambda.name().into(),
@@ -192,6 +192,8 @@ fn rotlet_warning(m: &[[f64; 6]; 6], model: &Model) -> Option<String> {
         ModelKind::Sbt => {
             "the paper's slender-body theory (Stokeslets and doublets, Eqs. 17-20) has no rotlet"
         }
+        // Its rotlet gives the spin torque, so a zero entry is not expected; say what is missing.
+        ModelKind::KellerRubinow => "the Keller-Rubinow model resolved no torque for it",
     };
     Some(format!(
         "the torque for spinning about {} is zero because {which}: the filament is straight along that \
