@@ -179,7 +179,7 @@ impl Serialize for Case {
         m.serialize_entry("fluid", &Ordered(vec![("viscosity", self.viscosity)]))?;
         m.serialize_entry("load", &self.load)?;
         // The default end treatment (caps of 5 a) depends on the filament: fill it in here.
-        let mut hydrodynamics = self.hydrodynamics.clone();
+        let mut hydrodynamics = self.hydrodynamics;
         hydrodynamics.ends =
             Some(hydrodynamics.ends.unwrap_or_else(|| Ends::default_cap(self.filament.filament_radius())));
         m.serialize_entry("hydrodynamics", &hydrodynamics)?;

@@ -72,7 +72,8 @@ fn sweep_writes_its_plot_without_system_fonts() {
     let home = scratch("sweep");
     let out = home.join("out");
     let sweep = root().join("sweeps/pitch-rotation.toml");
-    let o = without_fonts(&["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], &home);
+    let o =
+        without_fonts(&["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], &home);
     assert!(o.status.success(), "sweep without fonts: {}", String::from_utf8_lossy(&o.stderr));
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(!stderr.to_lowercase().contains("font"), "{stderr}");

@@ -116,7 +116,11 @@ fn broken(path: &Path) -> Vec<String> {
         {
             let doc = std::fs::read_to_string(&file_path).unwrap();
             if !anchors(&doc).contains(a) {
-                bad.push(format!("{}: {target} (no heading `#{a}` in {})", path.display(), file_path.display()));
+                bad.push(format!(
+                    "{}: {target} (no heading `#{a}` in {})",
+                    path.display(),
+                    file_path.display()
+                ));
             }
         }
     }

@@ -82,20 +82,37 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 /// Eq. (9) by composite Simpson over `n` intervals, column by column: for the unit rigid motion
 /// (U, Omega) the filament at r(s) moves at v = U + Omega x r, feels K = -Z v with
 /// Z = zeta_perp (I - t t) + zeta_par t t, and R's column is (Int Z v ds, Int r x Z v ds).
-fn quadrature(rft: &Rft, length: f64, curve: &dyn Fn(f64) -> ([f64; 3], [f64; 3]), n: usize) -> [[f64; 6]; 6] {
+fn quadrature(
+    rft: &Rft,
+    length: f64,
+    curve: &dyn Fn(f64) -> ([f64; 3], [f64; 3]),
+    n: usize,
+) -> [[f64; 6]; 6] {
     let mut r = [[0.0; 6]; 6];
     let h = length / n as f64;
     for k in 0..=n {
-        let w = h / 3.0 * if k == 0 || k == n { 1.0 } else if k % 2 == 1 { 4.0 } else { 2.0 };
+        let w = h / 3.0
+            * if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
         let (p, t) = curve(k as f64 * h);
         for col in 0..6 {
             let mut u = [0.0; 3];
             let mut om = [0.0; 3];
-            if col < 3 { u[col] = 1.0 } else { om[col - 3] = 1.0 }
+            if col < 3 {
+                u[col] = 1.0
+            } else {
+                om[col - 3] = 1.0
+            }
             let wr = cross(om, p);
             let v = [u[0] + wr[0], u[1] + wr[1], u[2] + wr[2]];
             let tv = t[0] * v[0] + t[1] * v[1] + t[2] * v[2];
-            let zv: Vec<f64> = (0..3).map(|i| rft.zeta_perp * (v[i] - t[i] * tv) + rft.zeta_par * t[i] * tv).collect();
+            let zv: Vec<f64> =
+                (0..3).map(|i| rft.zeta_perp * (v[i] - t[i] * tv) + rft.zeta_par * t[i] * tv).collect();
             let zv = [zv[0], zv[1], zv[2]];
             let tq = cross(p, zv);
             for i in 0..3 {
@@ -116,7 +133,12 @@ fn assert_close(a: &[[f64; 6]; 6], b: &[[f64; 6]; 6], rel: f64, what: &str) {
         for i in 0..3 {
             for k in 0..3 {
                 let (x, y) = (a[blk.0 + i][blk.1 + k], b[blk.0 + i][blk.1 + k]);
-                assert!((x - y).abs() <= rel * scale, "{what}: R[{}][{}] = {x:e}, expected {y:e}", blk.0 + i, blk.1 + k);
+                assert!(
+                    (x - y).abs() <= rel * scale,
+                    "{what}: R[{}][{}] = {x:e}, expected {y:e}",
+                    blk.0 + i,
+                    blk.1 + k
+                );
             }
         }
     }

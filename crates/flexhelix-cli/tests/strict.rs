@@ -45,15 +45,21 @@ fn a_bare_radius_warns_everywhere_and_strict_refuses_it() {
     assert!(human.status.success(), "{}", text(&human.stderr));
     let all = text(&human.stdout) + &text(&human.stderr);
     assert!(
-        all.contains("filament.radius = \"2e-7\"") && all.contains("read as 2e-7 m") && all.contains("\"2e-7 um\""),
+        all.contains("filament.radius = \"2e-7\"")
+            && all.contains("read as 2e-7 m")
+            && all.contains("\"2e-7 um\""),
         "the human output names the key, the unit it was read in and what to write:\n{all}"
     );
     let json = flexhelix(&dir, &["solve", "case.toml", "--json"]);
     let j: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
     let w: Vec<&str> = j["warnings"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
-    assert!(w.iter().any(|x| x.starts_with("filament.radius = \"2e-7\"") && x.contains("read as 2e-7 m")), "{w:?}");
+    assert!(
+        w.iter().any(|x| x.starts_with("filament.radius = \"2e-7\"") && x.contains("read as 2e-7 m")),
+        "{w:?}"
+    );
     // The same numbers as with the unit: a bare number is SI.
-    std::fs::write(dir.join("unit.toml"), CASE.replace("radius = \"0.22 um\"", "radius = \"2e-7 m\"")).unwrap();
+    std::fs::write(dir.join("unit.toml"), CASE.replace("radius = \"0.22 um\"", "radius = \"2e-7 m\""))
+        .unwrap();
     let unit = flexhelix(&dir, &["solve", "unit.toml", "--json"]);
     let u: serde_json::Value = serde_json::from_slice(&unit.stdout).unwrap();
     assert_eq!(j["extension"]["dz"], u["extension"]["dz"]);
@@ -83,11 +89,17 @@ fn a_bare_extension_and_a_bare_angular_velocity_warn() {
         flexhelix(&dir, &["--strict", "stiffness", "case.toml", "--extension", "1e-7"]).status.code(),
         Some(2)
     );
-    assert!(flexhelix(&dir, &["--strict", "stiffness", "case.toml", "--extension", "0.1 um"]).status.success());
+    assert!(
+        flexhelix(&dir, &["--strict", "stiffness", "case.toml", "--extension", "0.1 um"]).status.success()
+    );
     std::fs::write(dir.join("omega.toml"), CASE.replace("\"100 Hz\"", "100")).unwrap();
     let o = flexhelix(&dir, &["solve", "omega.toml", "--json"]);
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!(j["warnings"].to_string().contains("load.angular_velocity = 100: read as 100 rad/s"), "{}", j["warnings"]);
+    assert!(
+        j["warnings"].to_string().contains("load.angular_velocity = 100: read as 100 rad/s"),
+        "{}",
+        j["warnings"]
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -107,7 +119,11 @@ fn sweep_rows_carry_the_warnings_and_strict_fails_the_sweep() {
     let wi = h.iter().position(|c| c == "warnings").expect("a warnings column");
     for row in r.records() {
         let row = row.unwrap();
-        assert!(row[wi].contains("filament.radius = ") && row[wi].contains(" m (a bare number is SI)"), "{}", &row[wi]);
+        assert!(
+            row[wi].contains("filament.radius = ") && row[wi].contains(" m (a bare number is SI)"),
+            "{}",
+            &row[wi]
+        );
     }
     let strict = flexhelix(&dir, &["--strict", "sweep", "sweep.toml", "--out", "strict", "--quiet"]);
     assert_eq!(strict.status.code(), Some(2), "{}", text(&strict.stderr));
