@@ -57,6 +57,8 @@ pub(crate) fn si_and_usual(d: Dimension) -> (&'static str, Option<(&'static str,
 pub fn bare_number(key: &str, written: &str, value: f64, d: Dimension, at: Option<Location>) -> CaseWarning {
     let (si, usual) = si_and_usual(d);
     let shown = written.trim().trim_matches('"');
+    // Shortest round-trip digits (2e-7, not 0.0000002).
+    let value = crate::sweep::json_number(value);
     let message = match usual {
         Some((u, name)) => format!(
             "read as {value} {si} (a bare number is SI); write \"{shown} {u}\" if you meant {name}, or \

@@ -57,7 +57,9 @@ fn sentence_end(text: &str) -> Option<usize> {
         }
         let word_start = text[..i].rfind([' ', '(']).map_or(0, |j| j + 1);
         let word = text[word_start..=i].to_ascii_lowercase();
-        !ABBREVIATIONS.contains(&word.as_str())
+        // An initial (`S. marcescens`) does not end a sentence either.
+        let initial = word.len() == 2 && text[word_start..].starts_with(|c: char| c.is_ascii_uppercase());
+        !initial && !ABBREVIATIONS.contains(&word.as_str())
     })
 }
 
