@@ -29,6 +29,8 @@ pub struct SolveReport {
     pub units: BTreeMap<&'static str, &'static str>,
     /// Keller-Rubinow resolution and end treatment (null unless that model was used).
     pub keller_rubinow: Option<KrReport>,
+    /// The case as read: the tables of the case file, SI values, defaults filled in.
+    pub case: Case,
     /// "linear" or "nonlinear" (`[elasticity] theory`).
     pub theory: &'static str,
     /// The free end, deformed, lab frame.
@@ -121,6 +123,7 @@ impl SolveReport {
             ("force", "N"),
             ("torque", "N m"),
             ("f, small_parameter, dz_over_length, turns", "1"),
+            ("case", "SI: m, m/s, rad/s, Pa s, N, N/m, N m^2, V/m or T, C m/V or A m/T"),
         ]);
         SolveReport {
             filament: match sol.rod.rest_helix() {
@@ -175,6 +178,7 @@ impl SolveReport {
                 continuation_steps: n.stats.continuation_steps,
                 residual: n.stats.residual,
             }),
+            case: case.clone(),
         }
     }
 
@@ -203,9 +207,18 @@ pub struct ResistanceReport {
     pub resistance_matrix: [[f64; 6]; 6],
     pub order: [&'static str; 6],
     pub about: [f64; 3],
-    pub segments: usize,
-    pub collocation: String,
+    /// Slender-body segments (null for RFT).
+    pub segments: Option<usize>,
+    /// Slender-body collocation (null for RFT).
+    pub collocation: Option<String>,
     pub units: [[&'static str; 2]; 2],
+    /// The model that produced the matrix: "rft" or "sbt" (`hydrodynamics.model`).
+    pub model: String,
+    /// lambda reading of the RFT coefficients (used by "rft"; helices only).
+    pub rft_lambda: String,
+    /// The case's warnings, and a note when an entry is zero only because the model leaves it
+    /// out (a straight filament spinning about its own axis).
+    pub warnings: Vec<String>,
 }
 
 /// The `stiffness --json` document (`bending_stiffness`, `twist_stiffness` in N m^2).

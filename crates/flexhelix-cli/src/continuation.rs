@@ -34,7 +34,7 @@ pub fn run(a: &ContinuationArgs) -> anyhow::Result<()> {
     write_atomic(&a.out.join("branch.csv"), &csv)?;
     let json = serde_json::to_string_pretty(&report)?;
     write_atomic(&a.out.join("branch.json"), format!("{json}\n").as_bytes())?;
-    plot::branch_chart(&report, &a.out.join("branch.svg"), &a.out.join("branch.png"))?;
+    plot::line_chart(&branch_chart(&report), &a.out.join("branch.svg"), &a.out.join("branch.png"))?;
     if a.json {
         println!("{json}");
     } else {
@@ -93,4 +93,45 @@ fn summary(r: &BranchReport, seconds: f64) -> String {
         let _ = writeln!(s, "WARNING: {w}");
     }
     s
+}
+
+/// dz(L) against the load: the nonlinear branch (stable part solid, unstable points marked), the
+/// linear theory dashed, folds and bifurcations as diamonds.
+pub fn branch_chart(r: &BranchReport) -> plot::Chart {
+    use crate::plot::{Axis, Chart, LegendPosition, LineStyle, Marker, PALETTE, Series};
+    use crate::sweep::chart::prefix_scale;
+    let big = |v: &mut dyn Iterator<Item = f64>| v.fold(0.0f64, |m, x| m.max(x.abs()));
+    let (xf, xp) = prefix_scale(big(&mut r.points.iter().map(|p| p.load)));
+    let (yf, yp) = prefix_scale(big(&mut r.points.iter().flat_map(|p| [p.dz, p.linear_dz.unwrap_or(0.0)])));
+    let pt = |load: f64, dz: f64| (load / xf, dz / yf);
+    let stable: Vec<(f64, f64)> =
+        r.points.iter().map(|p| if p.stable { pt(p.load, p.dz) } else { (f64::NAN, f64::NAN) }).collect();
+    let unstable: Vec<(f64, f64)> = r.points.iter().filter(|p| !p.stable).map(|p| pt(p.load, p.dz)).collect();
+    let mut series = vec![Series::line("nonlinear", stable, LineStyle::Solid, PALETTE[0])];
+    if !unstable.is_empty() {
+        series.push(
+            Series::line("nonlinear, unstable", unstable, LineStyle::None, PALETTE[2])
+                .with_marker(Marker::Circle),
+        );
+    }
+    let lin: Vec<(f64, f64)> = r.points.iter().filter_map(|p| p.linear_dz.map(|l| pt(p.load, l))).collect();
+    if !lin.is_empty() {
+        series.push(Series::line("linear theory", lin, LineStyle::Dashed, PALETTE[1]));
+    }
+    let critical: Vec<(f64, f64)> = r.folds.iter().chain(&r.bifurcations).map(|c| pt(c.load, c.dz)).collect();
+    if !critical.is_empty() {
+        series.push(
+            Series::line("fold / bifurcation", critical, LineStyle::None, PALETTE[3])
+                .with_marker(Marker::Diamond),
+        );
+    }
+    let unit = r.load_unit;
+    let mut chart = Chart::new(
+        Axis::linear(format!("{} ({xp}{unit})", r.load_key)),
+        Axis::linear(format!("dz(L) ({yp}m)")),
+        series,
+    );
+    chart.legend = LegendPosition::UpperLeft;
+    chart.caption = format!("dz(L) against {} along the equilibrium branch", r.load_key);
+    chart
 }

@@ -80,7 +80,12 @@ pub fn summary(case: &Case, r: &SolveReport) -> String {
         sig(r.extension.dz_over_length),
         sig(r.extension.f)
     );
-    let _ = writeln!(s, "           small parameter = {}", sig(r.small_parameter));
+    let _ = writeln!(
+        s,
+        "           small parameter = {} ({}: the scale of dz/L; linear theory needs it << 1)",
+        sig(r.small_parameter),
+        small_parameter_definition(&case.load)
+    );
     let _ = writeln!(
         s,
         "tip        r(L) = {}, rotated by {}",
@@ -120,6 +125,18 @@ pub fn summary(case: &Case, r: &SolveReport) -> String {
 /// the rotation vector of the rest frame to the deformed one and K, N act on the deformed shape.
 pub fn profile_csv(sol: &Solution, samples: usize) -> anyhow::Result<Vec<u8>> {
     flexhelix_case::profile::profile_csv(sol, samples).map_err(|e| anyhow::anyhow!("csv: {e}"))
+}
+
+/// The small parameter of a load, the scale of dz/L (`Problem::extension_scale`): e.g.
+/// `zeta_par omega R^3 L / A` for rotation.
+pub fn small_parameter_definition(load: &Load) -> &'static str {
+    match load {
+        Load::AxialFlow { .. } => "zeta_par v R^2 L / A",
+        Load::Rotation { .. } => "zeta_par omega R^3 L / A",
+        Load::Weight { .. } => "w R^2 L / A",
+        Load::Field { .. } => "chi_a E^2 R^2 / A",
+        Load::EndForce { .. } => "F R^2 / A",
+    }
 }
 
 /// One line with the load and its units.
@@ -164,5 +181,58 @@ pub fn describe(load: &Load) -> String {
                 format!(", end couple {}", vec(moment, "N m"))
             }
         }
+    }
+}
+
+/// `solve --plot`: the rest and deformed centrelines side on (x-z) and end on (x-y), equal axis
+/// scales, in um; written as SVG or PNG by the file's extension.
+pub fn shape_figure(sol: &Solution) -> crate::plot::Figure {
+    use crate::plot::{Axis, Chart, Figure, LegendPosition, LineStyle, PALETTE, Series};
+    const POINTS: usize = 800;
+    let l = sol.rod.length();
+    let (mut rest, mut deformed) = (Vec::new(), Vec::new());
+    for k in 0..=POINTS {
+        let s = l * k as f64 / POINTS as f64;
+        let r0 = sol.rod.rest_position(s);
+        let r = flexhelix::numerics::vec3::add(r0, sol.rod.state(s).displacement);
+        rest.push(r0.map(|v| v * 1e6));
+        deformed.push(r.map(|v| v * 1e6));
+    }
+    let panel = |i: usize, j: usize, xl: &str, yl: &str, caption: &str| {
+        let pick = |v: &[[f64; 3]]| v.iter().map(|p| (p[i], p[j])).collect::<Vec<_>>();
+        let mut c = Chart::new(
+            Axis::linear(xl),
+            Axis::linear(yl),
+            vec![
+                Series::line("rest", pick(&rest), LineStyle::Dashed, PALETTE[1]),
+                Series::line("deformed", pick(&deformed), LineStyle::Solid, PALETTE[0]),
+            ],
+        );
+        c.equal_aspect = true;
+        c.legend = LegendPosition::UpperRight;
+        c.caption = caption.into();
+        c
+    };
+    Figure {
+        panels: vec![
+            panel(0, 2, "x (um)", "z (um)", "side view"),
+            panel(0, 1, "x (um)", "y (um)", "end-on view, along the axis"),
+        ],
+        columns: 2,
+        size: (8.0, 4.5),
+    }
+}
+
+/// Writes [`shape_figure`] to `path` (.svg or .png).
+pub fn write_shape_plot(sol: &Solution, path: &std::path::Path) -> anyhow::Result<()> {
+    use crate::output::{UserError, write_atomic};
+    let fig = shape_figure(sol);
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("svg") => write_atomic(path, crate::plot::svg(&fig)?.as_bytes()),
+        Some("png") => {
+            let (w, h, px) = crate::plot::rgb_pixels(&fig)?;
+            write_atomic(path, &crate::plot::png_bytes(w, h, &px)?)
+        }
+        _ => Err(UserError(format!("--plot {}: give a file ending in .png or .svg", path.display())).into()),
     }
 }
