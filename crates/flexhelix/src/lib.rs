@@ -9,6 +9,7 @@
 pub struct ReadmeDoctests;
 
 pub mod closed_form;
+pub mod dynamics;
 pub mod error;
 pub mod field;
 pub mod geometry;

@@ -31,7 +31,7 @@ pub mod rest;
 pub mod rotation;
 pub mod solution;
 pub mod solver;
-mod system;
+pub(crate) mod system;
 
 pub use collocation::Discretisation;
 pub use continuation::{Branch, BranchPoint, ContinuationOptions, CriticalKind, CriticalPoint};
