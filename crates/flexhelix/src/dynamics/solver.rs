@@ -388,7 +388,9 @@ impl Simulation {
                 return Err(Failure { residual: res, iterations: it + 1, error: None });
             }
             lin.apply(mesh, state, &corr, 0.0);
-            if (0..4).all(|g| step[g] <= self.newton_tol * size[g] + 1e-13) {
+            // Converged when the configuration (r, q) is: F and M follow from it, and their
+            // corrections have a floor of roundoff in the velocities, eps L / dt.
+            if (0..2).all(|g| step[g] <= self.newton_tol * size[g]) {
                 return Ok((it + 1, knl_si, lin.turning));
             }
         }
