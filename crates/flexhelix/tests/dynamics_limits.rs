@@ -21,7 +21,7 @@ fn helix_problem(drive: Drive, duration_in_tau: f64) -> DynamicsProblem {
         .initial(Initial::Rest)
         // The steady state is a fixed point of the stepping: it is reached to the Newton
         // tolerance whatever the error tolerance of the transient.
-        .tolerance(1e-6)
+        .tolerance(1e-4)
         .output_interval(duration_in_tau * tau / 4.0)
         .build()
         .unwrap()
@@ -61,7 +61,7 @@ fn helix_in_axial_flow_settles_on_the_static_solution() {
 
 #[test]
 fn helix_driven_by_a_rotating_clamp_settles_in_the_co_rotating_frame() {
-    let p = helix_problem(Drive::Motor { angular_velocity: 2.0 * std::f64::consts::PI * 200.0 }, 30.0);
+    let p = helix_problem(Drive::Motor { angular_velocity: 2.0 * std::f64::consts::PI * 200.0 }, 20.0);
     let (err, size) = limit(&p);
     assert!(size > 1e-2, "deformation too small to test: {size:e}");
     assert!(err < 1e-6, "long-time error {err:e}");

@@ -34,8 +34,11 @@ fn straight_relaxation(method: Method, tol: f64, duration: f64, interval: f64) -
 
 /// Least-squares slope of ln|x| against t over the snapshots with t in [t0, t1].
 fn decay_rate(s: &[Snapshot], t0: f64, t1: f64) -> f64 {
-    let pts: Vec<(f64, f64)> =
-        s.iter().filter(|p| p.t >= t0 && p.t <= t1).map(|p| (p.t, p.tip_displacement[0].abs().ln())).collect();
+    let pts: Vec<(f64, f64)> = s
+        .iter()
+        .filter(|p| p.t >= t0 && p.t <= t1)
+        .map(|p| (p.t, p.tip_displacement[0].abs().ln()))
+        .collect();
     let n = pts.len() as f64;
     let (mt, my) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
     let num: f64 = pts.iter().map(|p| (p.0 - mt) * (p.1 - my)).sum();
@@ -62,7 +65,11 @@ fn energy_decreases_and_its_rate_is_minus_the_dissipation() {
         let s = straight_relaxation(method, 1e-9, 0.2 * tau, 0.002 * tau);
         let mut worst = 0.0f64;
         for w in s.windows(2) {
-            assert!(w[1].elastic_energy <= w[0].elastic_energy, "{method:?}: energy increased at t = {}", w[1].t);
+            assert!(
+                w[1].elastic_energy <= w[0].elastic_energy,
+                "{method:?}: energy increased at t = {}",
+                w[1].t
+            );
         }
         // Central difference of E against the mean dissipation at the midpoint (interior
         // outputs, second order in the output spacing).

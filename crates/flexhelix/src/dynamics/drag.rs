@@ -180,7 +180,11 @@ mod tests {
             translational: TranslationalDrag::Full,
             zeta_rot: 0.3,
             c0: 1.7,
-            history: vec![PointHistory { r: [0.2, -0.1, 0.4], d1: scale(1.3, d_old[0]), d2: scale(1.3, d_old[1]) }],
+            history: vec![PointHistory {
+                r: [0.2, -0.1, 0.4],
+                d1: scale(1.3, d_old[0]),
+                d2: scale(1.3, d_old[1]),
+            }],
             omega: 0.8,
             flow: [0.1, 0.0, 0.5],
         };

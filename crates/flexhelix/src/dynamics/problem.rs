@@ -387,7 +387,9 @@ impl DynamicsProblem {
         let unit = LoadSet::new().with_local(DeadForce::new([1.0, 0.0, 0.0]));
         let d = self.rod.linear_tip_displacement(&self.rest, &unit, 1.0)?;
         if !(d[0].is_finite() && d[0].abs() > 0.0) {
-            return Err(DynamicsError::Unsupported { what: "a perturbation of a rod that does not bend along x" });
+            return Err(DynamicsError::Unsupported {
+                what: "a perturbation of a rod that does not bend along x",
+            });
         }
         let w = self.perturbation * self.rest.length() / d[0];
         Ok(Some(DeadForce { per_length: [w, 0.0, 0.0], scaling: Scaling::Fixed }))

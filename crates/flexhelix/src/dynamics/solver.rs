@@ -126,7 +126,9 @@ impl Simulation {
                 // Mesh: the finer of the rest shape's and the static equilibrium's under the
                 // loads and the drive (the t -> infinity limit), when that equilibrium exists.
                 let (mut mesh, mut state) = (mesh, state);
-                if problem.drive != Drive::None || !problem.loads.local.is_empty() || has_end_load(&problem.loads)
+                if problem.drive != Drive::None
+                    || !problem.loads.local.is_empty()
+                    || has_end_load(&problem.loads)
                 {
                     let (loads, lam) = problem.static_loads();
                     if let Ok(sol) = rod.solve(&problem.rest, &loads, lam)
@@ -222,7 +224,11 @@ impl Simulation {
             Stepping::Fixed { time_step } => time_step,
             Stepping::Adaptive { initial_step: Some(h), .. } => h,
             Stepping::Adaptive { tolerance, .. } => {
-                if rate > 0.0 { (0.1 * tolerance.sqrt() / rate).min(interval) } else { interval }
+                if rate > 0.0 {
+                    (0.1 * tolerance.sqrt() / rate).min(interval)
+                } else {
+                    interval
+                }
             }
         };
         Ok(())
@@ -458,7 +464,8 @@ impl Simulation {
                             (0..weights.len()).map(|j| points(&self.history[j].1)).collect();
                         for (k, y) in new.iter().enumerate() {
                             for c in 0..7 {
-                                let pred: f64 = weights.iter().enumerate().map(|(j, w)| w * olds[j][k][c]).sum();
+                                let pred: f64 =
+                                    weights.iter().enumerate().map(|(j, w)| w * olds[j][k][c]).sum();
                                 let d = factor * (y[c] - pred).abs();
                                 e = e.max(if c < 3 { d / l } else { d });
                             }
