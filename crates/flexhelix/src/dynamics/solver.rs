@@ -6,6 +6,7 @@ use super::drag::{MotionDrag, PointHistory, TranslationalDrag, rft_dissipation};
 use super::integrator::{self, Method, Stepping};
 use super::output::{Snapshot, Statistics, Trajectory};
 use super::problem::{Drive, DynamicsProblem, Hydro, Initial};
+use crate::hydro::rft::Rft;
 use crate::numerics::vec3::{Vec3, dot, norm, scale, sub};
 use crate::rod::nonlinear::collocation::{Extra, Linearisation, Mesh, State};
 use crate::rod::nonlinear::hydro::ShapeView;
@@ -298,8 +299,17 @@ impl Simulation {
             })
             .collect();
         let nonlocal = matches!(self.problem.hydro, Hydro::Nonlocal(_));
+        // With a nonlocal model the RFT derivatives only stand in for its Jacobian. The step is
+        // then the fixed-point iteration x <- x - J_s^-1 R(x), whose rate is set by the spectrum
+        // of R_s^-1 R_nl in drag-dominated (short) steps: with twice the RFT coefficients it
+        // converges wherever the nonlocal resistance is below 4 times the local one (end effects).
+        let rft = if nonlocal {
+            Rft { zeta_perp: 2.0 * self.problem.rft.zeta_perp, zeta_par: 2.0 * self.problem.rft.zeta_par }
+        } else {
+            self.problem.rft
+        };
         let drag = MotionDrag {
-            rft: self.problem.rft,
+            rft,
             translational: if nonlocal { TranslationalDrag::JacobianOnly } else { TranslationalDrag::Full },
             zeta_rot: self.problem.zeta_rot,
             c0: f.c0,
@@ -577,7 +587,7 @@ impl Simulation {
         scale(self.model.units.len, [y[0], y[1], y[2]])
     }
 
-    /// Largest distance of the tip from the lab z axis... (m).
+    /// Distance of the tip from the z axis (m), the same in the lab and the co-rotating frame.
     pub fn tip_distance_from_axis(&self) -> f64 {
         let p = self.tip_in_clamp_frame();
         norm([p[0], p[1], 0.0])
