@@ -74,6 +74,18 @@ pub fn case_and_solve(data: &[u8]) -> Outcome {
         Ok(c) => c,
         Err(e) => return rejected(e.to_string()),
     };
+    if c.elasticity.theory == flexhelix::Theory::Nonlinear {
+        // Continuation solves take seconds each: the nonlinear rod has its own tests.
+        return Outcome::Skipped("the nonlinear theory is not fuzzed (cost)".into());
+    }
+    if matches!(c.filament, Filament::Straight { .. }) && c.viscosity.is_none() {
+        // The straight rod's linear theory (the nonlinear rod's linearisation).
+        return match flexhelix_case::run::solve(&c) {
+            Ok(s) => Outcome::Solved(Box::new(s.report)),
+            Err(e @ flexhelix_case::Error::Internal(_)) => panic!("{e}"),
+            Err(e) => rejected(e.to_string()),
+        };
+    }
     if !matches!(c.filament, Filament::Helix { .. }) {
         // The rod solver refuses it with a message; the resistance matrix is defined.
         match flexhelix_case::problem(&c) {
@@ -268,7 +280,12 @@ mod tests {
             match case_and_solve(text.as_bytes()) {
                 Outcome::Solved(r) => assert!(r.extension.dz.is_finite(), "{name}"),
                 Outcome::Resistance(r) => assert!(r.segments > 0, "{name}"),
-                Outcome::Skipped(why) => assert!(text.contains("\"sbt\""), "{name} skipped: {why}"),
+                Outcome::Skipped(why) => {
+                    assert!(
+                        text.contains("\"sbt\"") || text.contains("\"nonlinear\""),
+                        "{name} skipped: {why}"
+                    )
+                }
                 Outcome::Rejected(e) => panic!("{name}: {e}"),
             }
         }
