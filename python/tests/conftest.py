@@ -19,14 +19,14 @@ HELIX_CASES = [c for c in CASES if 'shape = "straight"' not in c.read_text()]
 
 
 def cli_path() -> Path:
-    """The `flexhelix` binary of this checkout: $FLEXHELIX_CLI, else target/release/flexhelix
+    """The `flexhelix` binary of this checkout: $FLEXHELIX_CLI, else target/debug/flexhelix
     (scripts/test builds it and sets the variable)."""
     env = os.environ.get("FLEXHELIX_CLI")
-    p = Path(env) if env else ROOT / "target" / "release" / "flexhelix"
+    p = Path(env) if env else ROOT / "target" / "debug" / "flexhelix"
     if not p.is_file():
         pytest.fail(
             f"the flexhelix CLI binary is missing at {p}: build it from this checkout "
-            "(cargo build --release -p flexhelix-cli) or set FLEXHELIX_CLI; scripts/test does both"
+            "(cargo build -p flexhelix-cli) or set FLEXHELIX_CLI; scripts/test does both"
         )
     return p
 

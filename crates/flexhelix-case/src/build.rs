@@ -151,6 +151,7 @@ pub fn problem_error(case: &Case, e: &ProblemError) -> String {
     match e {
         // One wording for every command: `resistance` reports the same errors through sbt_error.
         ProblemError::Sbt(e) => sbt_error(case, e),
+        ProblemError::Geometry(e) => geometry_error(e),
         ProblemError::Nonlinear(flexhelix::NonlinearError::Sbt(e)) => sbt_error(case, e),
         ProblemError::Nonlinear(e) => format!("elasticity.theory = \"nonlinear\": {e}"),
         e @ ProblemError::NotOnDeformedShape { .. } => format!(
@@ -218,18 +219,22 @@ pub fn sbt_error(case: &Case, e: &SbtError) -> String {
                 (_, false) => ": give hydrodynamics.segments explicitly (fewer)".to_string(),
             }
         ),
-        SbtError::Geometry(GeometryError::PolylineSelfCrossing { first, second, distance, diameter }) => {
-            format!(
-                "filament.points: the edges from point {first} and from point {second} come within \
-                 {distance:e} m, less than the filament diameter 2a = {diameter:e} m (a = \
-                 filament.filament_radius): the filament would pass through itself"
-            )
-        }
-        SbtError::Geometry(
-            g @ (GeometryError::PolylineKink { .. }
-            | GeometryError::PolylineTooLarge { .. }
-            | GeometryError::BadPolyline { .. }),
-        ) => format!("filament.points: {g}"),
+        SbtError::Geometry(g) => geometry_error(g),
         e => format!("slender-body theory: {e}"),
+    }
+}
+
+/// A centreline error of any model, with the case-file keys.
+pub fn geometry_error(e: &GeometryError) -> String {
+    match e {
+        GeometryError::PolylineSelfCrossing { first, second, distance, diameter } => format!(
+            "filament.points: the edges from point {first} and from point {second} come within {distance:e} \
+             m, less than the filament diameter 2a = {diameter:e} m (a = filament.filament_radius): the \
+             filament would pass through itself"
+        ),
+        g @ (GeometryError::PolylineKink { .. }
+        | GeometryError::PolylineTooLarge { .. }
+        | GeometryError::BadPolyline { .. }) => format!("filament.points: {g}"),
+        g => g.to_string(),
     }
 }

@@ -515,9 +515,11 @@ pub fn parse_case(text: &str, base_dir: &Path) -> Result<Case, CaseError> {
     parse_case_with(text, base_dir, &|p: &Path| std::fs::read_to_string(p))
 }
 
-/// [`parse_case`] of a TOML table of the same tables (e.g. built from a Python dict or a sweep):
-/// it is written as TOML and parsed, so every check is the same; locations, which would refer to
-/// the written text, are dropped from the errors.
+/// [`parse_case`] of a TOML table of the same tables (built by a program: a Python dict,
+/// [`crate::case_table`]): it is written as TOML and parsed, so every check is the same;
+/// locations, which would refer to the written text, are dropped. A program's floats are SI by
+/// convention, so the bare-number warnings of a hand-written case file are not given here; the
+/// warnings about implausible values are.
 ///
 /// # Errors
 /// As [`parse_case`].
@@ -527,7 +529,8 @@ pub fn parse_case_table(table: &toml::Table, base_dir: &Path) -> Result<Case, Ca
         message: format!("the case cannot be written as TOML: {e}"),
     })?;
     let mut case = parse_case(&text, base_dir).map_err(CaseError::without_location)?;
-    case.warnings = case.warnings.into_iter().map(CaseWarning::without_location).collect();
+    case.warnings =
+        case.warnings.into_iter().filter(|w| !w.is_bare_number()).map(CaseWarning::without_location).collect();
     Ok(case)
 }
 
@@ -623,12 +626,12 @@ fn check_ranges(t: &Table<'_>, f: &Filament) {
             e.warn(format!(
                 "a filament radius of {} m is below {MIN_PLAUSIBLE_FILAMENT_RADIUS:e} m, smaller than an \
                  atom; check the unit (e.g. \"10 nm\")",
-                crate::sweep::json_number(a)
+                crate::sweep::shortest(a)
             ));
         } else if a > MAX_PLAUSIBLE_LENGTH {
             e.warn(format!(
                 "a filament radius of {} m is above {MAX_PLAUSIBLE_LENGTH} m; check the unit (e.g. \"10 nm\")",
-                crate::sweep::json_number(a)
+                crate::sweep::shortest(a)
             ));
         }
     }
@@ -651,7 +654,7 @@ fn check_ranges(t: &Table<'_>, f: &Filament) {
             e.warn(format!(
                 "a {what} of {} m is above {MAX_PLAUSIBLE_LENGTH} m, far outside the range of a filament \
                  (a flagellum is micrometres, a spring millimetres); check the unit (e.g. \"0.22 um\")",
-                crate::sweep::json_number(v)
+                crate::sweep::shortest(v)
             ));
         }
     }

@@ -169,8 +169,8 @@ fn micron_like(points: &[[f64; 3]], path: &Path) -> Option<String> {
             "`{}` has no unit in its header (x,y,z), so its coordinates are read as metres ({} m to {} m); \
              if they are micrometres, name the columns x_um,y_um,z_um (or x_m,y_m,z_m to confirm metres)",
             path.display(),
-            crate::sweep::json_number(lo),
-            crate::sweep::json_number(hi)
+            crate::sweep::shortest(lo),
+            crate::sweep::shortest(hi)
         )
     })
 }

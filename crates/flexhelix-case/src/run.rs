@@ -129,7 +129,7 @@ pub fn solve_with(case: &Case, options: Options) -> Result<Solved, Error> {
         more.push(format!(
             "dz/L = {}: the extension is longer than the filament, far outside linear theory (it needs \
              |dz/L| << 1); check the units of the inputs (a bare number is SI)",
-            crate::sweep::json_number(dz_l)
+            crate::sweep::shortest(dz_l)
         ));
     }
     more.append(&mut report.warnings);
@@ -183,6 +183,7 @@ pub fn resistance_about_with(
     let r = model.resistance_matrix(&shape, a, eta, h.rft_lambda, about).map_err(|e| {
         Error::Invalid(match e {
             flexhelix::hydro::HydroError::Sbt(e) => sbt_error(case, &e),
+            flexhelix::hydro::HydroError::Geometry(e) => build::geometry_error(&e),
             e => e.to_string(),
         })
     })?;

@@ -100,10 +100,10 @@ pub fn si_unit(d: Dimension) -> Option<&'static str> {
     })
 }
 
-/// A finite f64 exactly as serde_json (and so `flexhelix solve --json`) writes it: shortest
-/// round-trip digits.
-pub fn json_number(x: f64) -> String {
-    serde_json::Number::from_f64(x).map_or_else(|| x.to_string(), |n| n.to_string())
+/// The shortest decimal that reads back to the same f64: plain between 1e-4 and 1e6 (`100`,
+/// `0.5`), with an exponent outside (`2e-7`, `1.4e-23`).
+pub fn shortest(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
 }
 
 fn allowed_keys() -> String {
@@ -122,7 +122,7 @@ fn cell_of(v: &toml::Value) -> String {
     match v {
         toml::Value::String(s) => s.clone(),
         toml::Value::Integer(i) => i.to_string(),
-        toml::Value::Float(x) => json_number(*x),
+        toml::Value::Float(x) => shortest(*x),
         toml::Value::Boolean(b) => b.to_string(),
         other => other.to_string(),
     }
@@ -495,7 +495,7 @@ fn parse_range(ck: &CaseKey, t: &toml::Table) -> Result<Vec<SweptValue>, Error> 
                 Ok(SweptValue { value: toml::Value::Integer(i), cell: i.to_string() })
             }
             (_, Some(d)) if !bare => quantity_value(key, x, d),
-            _ => Ok(SweptValue { value: toml::Value::Float(x), cell: json_number(x) }),
+            _ => Ok(SweptValue { value: toml::Value::Float(x), cell: shortest(x) }),
         })
         .collect()
 }
@@ -506,7 +506,7 @@ fn quantity_value(key: &str, x: f64, d: Dimension) -> Result<SweptValue, Error> 
     let unit = si_unit(d).ok_or_else(|| {
         user(format!("[sweep] {key}: no SI unit for {} (internal)", units::dimension_name(d)))
     })?;
-    let s = format!("{} {unit}", json_number(x));
+    let s = format!("{} {unit}", shortest(x));
     match units::parse_quantity(&s) {
         Ok(q) if q.value.to_bits() == x.to_bits() && q.dim == d => {
             Ok(SweptValue { value: toml::Value::String(s.clone()), cell: s })

@@ -152,6 +152,12 @@ mod tests {
     use super::*;
     use crate::parse_case_table;
 
+    /// The case without the warnings of its text (a bare number in the case file is warned; the
+    /// table's SI floats are not).
+    fn unwarned(case: &Case) -> Case {
+        Case { warnings: Vec::new(), ..case.clone() }
+    }
+
     #[test]
     fn shipped_cases_round_trip_bit_for_bit() {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
@@ -166,7 +172,7 @@ mod tests {
             let case = crate::parse_case(&text, &dir).unwrap();
             let table = case_table(&case, &raw, &dir);
             let again = parse_case_table(&table, Path::new("/nonexistent")).unwrap();
-            assert_eq!(again, case, "{}", path.display());
+            assert_eq!(again, unwarned(&case), "{}", path.display());
             n += 1;
         }
         assert!(n >= 10);
@@ -188,7 +194,7 @@ mod tests {
             let case = crate::parse_case(&text, Path::new(".")).unwrap();
             let table = case_table(&case, &raw, Path::new("."));
             let again = parse_case_table(&table, Path::new("/nonexistent")).unwrap();
-            assert_eq!(again, case, "{extra}");
+            assert_eq!(again, unwarned(&case), "{extra}");
         }
     }
 
@@ -205,7 +211,7 @@ mod tests {
         let table = case_table(&case, &raw, &dir);
         assert_eq!(table["load"]["direction"], Value::Array(vec![float(1.0), float(1.0), float(0.0)]));
         let again = parse_case_table(&table, Path::new("/nonexistent")).unwrap();
-        assert_eq!(again, case);
+        assert_eq!(again, unwarned(&case));
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -30,7 +30,15 @@ impl CaseWarning {
     pub fn without_location(self) -> CaseWarning {
         CaseWarning { at: None, ..self }
     }
+
+    /// Whether this is the warning that a bare number was read as SI ([`bare_number`]).
+    pub fn is_bare_number(&self) -> bool {
+        self.message.contains(BARE_IS_SI)
+    }
 }
+
+/// The words that mark a bare-number warning.
+const BARE_IS_SI: &str = "(a bare number is SI)";
 
 /// SI unit name of a dimension, and the unit a user of this field most likely meant instead
 /// (with its name), for the bare-number warning.
@@ -58,13 +66,13 @@ pub fn bare_number(key: &str, written: &str, value: f64, d: Dimension, at: Optio
     let (si, usual) = si_and_usual(d);
     let shown = written.trim().trim_matches('"');
     // Shortest round-trip digits (2e-7, not 0.0000002).
-    let value = crate::sweep::json_number(value);
+    let value = crate::sweep::shortest(value);
     let message = match usual {
         Some((u, name)) => format!(
-            "read as {value} {si} (a bare number is SI); write \"{shown} {u}\" if you meant {name}, or \
+            "read as {value} {si} {BARE_IS_SI}; write \"{shown} {u}\" if you meant {name}, or \
              \"{shown} {si}\" to confirm SI"
         ),
-        None => format!("read as {value} {si} (a bare number is SI); write \"{shown} {si}\" to confirm SI"),
+        None => format!("read as {value} {si} {BARE_IS_SI}; write \"{shown} {si}\" to confirm SI"),
     };
     CaseWarning { key: key.to_string(), subject: format!("{key} = {}", written.trim()), at, message }
 }

@@ -190,7 +190,9 @@ fn solve_json_echoes_the_case_as_read() {
     let again = parse_case_table(&t, Path::new(".")).unwrap();
     assert_eq!(again.filament, c.filament);
     assert_eq!(again.load, c.load);
-    assert_eq!(again.hydrodynamics, c.hydrodynamics);
+    // The echo fills in the default end treatment (caps of 5 a).
+    let ends = Some(flexhelix::hydro::keller_rubinow::Ends::default_cap(c.filament.filament_radius()));
+    assert_eq!(again.hydrodynamics, Hydrodynamics { ends, ..c.hydrodynamics });
 }
 
 /// The case echo as TOML (bare SI numbers; nulls dropped; field_kind dropped).
@@ -259,7 +261,10 @@ fn log_ranges_of_negative_values_and_shortest_values() {
     )
     .unwrap();
     let cells: Vec<&str> = s.keys[0].values.iter().map(|v| v.cell.as_str()).collect();
-    assert_eq!(cells, ["-5e-7 m", "-1.5811388300841898e-6 m", "-5e-6 m"]);
+    // The middle value is sqrt(0.5 * 5) um, snapped to its shortest decimal within a few ulps.
+    assert_eq!(cells, ["-5e-7 m", "-1.58113883008419e-6 m", "-5e-6 m"]);
+    let mid: f64 = cells[1].trim_end_matches(" m").parse().unwrap();
+    assert!((mid + 2.5f64.sqrt() * 1e-6).abs() < 1e-14 * 1.6e-6, "{mid}");
     let e = parse_sweep(
         "base = \"base.toml\"\n[sweep]\n\"filament.pitch\" = { from = \"-0.5 um\", to = \"5 um\", steps = 3, log = true }\n",
         &dir,

@@ -58,7 +58,9 @@ fn paper_numbers_through_the_cli() {
     let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let alpha = j["filament"]["pitch_angle"].as_f64().unwrap();
     let f = j["extension"]["f"].as_f64().unwrap();
-    assert!((f - 1.0 / alpha.tan()).abs() < 0.05 * f, "f_r = {f}");
+    // The normal filament is left-handed: rotation compresses it (f_r < 0, Eq. 20).
+    assert!(f < 0.0 && j["extension"]["dz"].as_f64().unwrap() < 0.0, "f_r = {f}");
+    assert!((f.abs() - 1.0 / alpha.abs().tan()).abs() < 0.05 * f.abs(), "f_r = {f}");
     assert!(
         !j["warnings"].as_array().unwrap().is_empty(),
         "A = 1e-24 at 100 Hz is far outside linear theory"
@@ -120,7 +122,7 @@ fn bad_input_exits_2_with_a_message_naming_the_key() {
         (good.replace("radius = \"0.22 um\"", "radius = \"1 Pa\""), "filament.radius"),
         (good.replace("radius = \"0.22 um\"", "raduis = \"0.22 um\""), "raduis"),
         (good.replace("filament_radius = \"0.01 um\"", "filament_radius = \"0.3 um\""), "filament_radius"),
-        (good.replace("pitch = \"2.4 um\"", "pitch = \"0.01 um\""), "overlap"),
+        (good.replace("pitch = \"-2.4 um\"", "pitch = \"-0.01 um\""), "overlap"),
         (good.replace("viscosity = \"1e-3 Pa s\"", ""), "viscosity"),
         (
             good.replace("bending_stiffness = \"1e-24 N m^2\"", "bending_stiffness = \"-1e-24 N m^2\""),

@@ -75,7 +75,8 @@ fn sweep_writes_its_plot_without_system_fonts() {
     let o =
         without_fonts(&["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"], &home);
     assert!(o.status.success(), "sweep without fonts: {}", String::from_utf8_lossy(&o.stderr));
-    let stderr = String::from_utf8_lossy(&o.stderr);
+    // (The scratch directory's name contains "fonts": leave the paths out.)
+    let stderr = String::from_utf8_lossy(&o.stderr).replace(home.to_str().unwrap(), "");
     assert!(!stderr.to_lowercase().contains("font"), "{stderr}");
     check_figure(&out, "dz");
     let _ = std::fs::remove_dir_all(&home);

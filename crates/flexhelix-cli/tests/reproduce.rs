@@ -87,8 +87,11 @@ fn writes_every_file_atomically_and_keeps_user_files() {
         }
         assert_eq!(&std::fs::read(r.dir.join(format!("{fig}.png"))).unwrap()[1..4], b"PNG");
         let svg = std::fs::read_to_string(r.dir.join(format!("{fig}.svg"))).unwrap();
-        assert!(svg.starts_with("<svg") && svg.contains("Fig. "), "{fig}");
+        // No title in the image: the caption is in report.md.
+        assert!(svg.starts_with("<svg") && !svg.contains("Fig. "), "{fig}");
     }
+    let report = std::fs::read_to_string(r.dir.join("report.md")).unwrap();
+    assert!(FIGS.iter().all(|f| report.contains(&format!("Fig. {}", &f[3..]))), "captions in report.md");
     assert_eq!(std::fs::read_to_string(r.dir.join("keep.txt")).unwrap(), "user file");
     let names: Vec<String> = std::fs::read_dir(&r.dir)
         .unwrap()

@@ -164,5 +164,11 @@ pub fn run(args: &SweepArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
+    // Nothing computed: refuse like `solve` (exit 2) with the first case's reason.
+    if summary.failed == rows.len()
+        && let Some(first) = rows.iter().find(|r| !r.error.is_empty())
+    {
+        return Err(user(format!("every case failed; the first: {}", first.error)).into());
+    }
     Ok(())
 }

@@ -137,6 +137,8 @@ pub enum HydroError {
     Sbt(#[from] SbtError),
     #[error("Keller-Rubinow slender-body theory: {0}")]
     KellerRubinow(#[from] KrError),
+    #[error(transparent)]
+    Geometry(#[from] crate::geometry::GeometryError),
 }
 
 impl Model {
@@ -262,6 +264,13 @@ impl Model {
             about,
             resolution: Resolution::Local,
         };
+        if self.kind() == ModelKind::Rft {
+            // The slender-body builders check the centreline themselves.
+            shape.validate()?;
+            if let Shape::Polyline { points, closed } = shape {
+                crate::geometry::check_polyline(points, *closed, filament_radius)?;
+            }
+        }
         match *self {
             Model::RftCoefficients { zeta_perp, zeta_par } => Ok(local(Rft::new(zeta_perp, zeta_par)?)),
             Model::Rft => Ok(local(match shape {

@@ -72,6 +72,8 @@ pub enum ProblemError {
     Sbt(#[from] SbtError),
     #[error("Keller-Rubinow slender-body theory: {0}")]
     KellerRubinow(#[from] KrError),
+    #[error(transparent)]
+    Geometry(#[from] crate::geometry::GeometryError),
     #[error(
         "the helix is {length_over_radius:.3e} radii long (L = {length:e} m, R = {radius:e} m); at most \
          {MAX_LENGTH_OVER_RADIUS:e} are supported, since the rod solve takes time and memory \
@@ -98,6 +100,7 @@ impl From<HydroError> for ProblemError {
             HydroError::Rft(e) => ProblemError::Rft(e),
             HydroError::Sbt(e) => ProblemError::Sbt(e),
             HydroError::KellerRubinow(e) => ProblemError::KellerRubinow(e),
+            HydroError::Geometry(e) => ProblemError::Geometry(e),
         }
     }
 }

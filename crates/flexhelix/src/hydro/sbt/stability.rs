@@ -111,7 +111,8 @@ pub(super) fn no_stable_reason(shape: &Shape, a: f64) -> String {
              = \"rft\"",
             a * kappa,
             MAX_H_KAPPA / H_MIN_OVER_A,
-            MAX_H_KAPPA / (H_MIN_OVER_A * kappa)
+            // The largest a whose stability limit admits N = resolve: L / (H_MIN_OVER_A resolve).
+            l / (H_MIN_OVER_A * resolve as f64)
         ));
     }
     if resolve > MAX_SEGMENTS {
