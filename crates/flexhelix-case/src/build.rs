@@ -235,6 +235,11 @@ pub fn geometry_error(e: &GeometryError) -> String {
         g @ (GeometryError::PolylineKink { .. }
         | GeometryError::PolylineTooLarge { .. }
         | GeometryError::BadPolyline { .. }) => format!("filament.points: {g}"),
+        GeometryError::TooThick { filament_radius, radius } => format!(
+            "filament.filament_radius = {filament_radius:e} m is not smaller than the radius of curvature \
+             {radius:e} m of the centreline (filament.radius of a ring): the filament must be thinner than \
+             its bend (a < R)"
+        ),
         g => g.to_string(),
     }
 }

@@ -529,8 +529,12 @@ pub fn parse_case_table(table: &toml::Table, base_dir: &Path) -> Result<Case, Ca
         message: format!("the case cannot be written as TOML: {e}"),
     })?;
     let mut case = parse_case(&text, base_dir).map_err(CaseError::without_location)?;
-    case.warnings =
-        case.warnings.into_iter().filter(|w| !w.is_bare_number()).map(CaseWarning::without_location).collect();
+    case.warnings = case
+        .warnings
+        .into_iter()
+        .filter(|w| !w.is_bare_number())
+        .map(CaseWarning::without_location)
+        .collect();
     Ok(case)
 }
 

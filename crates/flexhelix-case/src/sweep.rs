@@ -103,7 +103,11 @@ pub fn si_unit(d: Dimension) -> Option<&'static str> {
 /// The shortest decimal that reads back to the same f64: plain between 1e-4 and 1e6 (`100`,
 /// `0.5`), with an exponent outside (`2e-7`, `1.4e-23`).
 pub fn shortest(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
+    if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 fn allowed_keys() -> String {

@@ -51,10 +51,9 @@ fn a_bare_number_for_a_dimensional_key_is_si_and_warned() {
     let Filament::Helix { radius, .. } = c.filament else { panic!() };
     assert_eq!(radius, 0.2, "a bare number stays SI (the contract)");
     let w: Vec<String> = c.warnings.iter().map(ToString::to_string).collect();
-    assert_eq!(w.len(), 3, "{w:?}");
+    assert_eq!(w.len(), 2, "{w:?}");
     assert!(w[0].starts_with("filament.radius = \"0.2\" (line 3, column 10): read as 0.2 m"), "{}", w[0]);
     assert!(w[0].contains("write \"0.2 um\" if you meant micrometres"), "{}", w[0]);
-    assert!(w.iter().any(|w| w.contains("helix radius of 0.2 m") || w.contains("load.angular_velocity")));
     let av = w.iter().find(|w| w.starts_with("load.angular_velocity = 100")).unwrap();
     assert!(
         av.contains("read as 100 rad/s") && av.contains("\"100 Hz\" if you meant revolutions per second"),
@@ -240,9 +239,9 @@ fn sbt_refusals_give_the_real_reason_and_advice_that_works() {
             .replace("filament_radius = \"0.01 um\"", "filament_radius = \"0.2 um\"")
     ));
     let e = run::solve(&thick).unwrap_err().to_string();
-    assert!(e.contains("too thick for its curvature") && e.contains("use a filament radius below"), "{e}");
+    assert!(e.contains("too thick for its curvature") && e.contains("use filament_radius below"), "{e}");
     let a: f64 =
-        e.split("use a filament radius below ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
+        e.split("use filament_radius below ").nth(1).unwrap().split(' ').next().unwrap().parse().unwrap();
     let (shape, _) = flexhelix_case::shape(&thick).unwrap();
     assert!(flexhelix::hydro::sbt::stable_segment_range(&shape, 0.99 * a).is_ok());
     // Too many segments for the stability limit: that reason, with the largest allowed N.
@@ -291,7 +290,8 @@ fn log_ranges_of_negative_values_and_shortest_values() {
     let row = s.run_case(1);
     assert!(row.error.is_empty(), "{}", row.error);
     let w = &row.report.iter().find(|(k, _)| k == "warnings").unwrap().1;
-    assert!(w.starts_with("filament.radius = 3e-7: read as 3e-7 m"), "{w}");
+    // (The value as the generated case's TOML writes it.)
+    assert!(w.starts_with("filament.radius = 0.0000003: read as 3e-7 m"), "{w}");
     assert!(!w.contains("line "), "a generated case has no useful location: {w}");
     // No `case` columns in the table (the swept values already say what was solved).
     assert!(row.report.iter().all(|(k, _)| !k.starts_with("case.")));
@@ -300,7 +300,8 @@ fn log_ranges_of_negative_values_and_shortest_values() {
     strict.options = Options::STRICT;
     let row = strict.run_case(0);
     assert!(
-        row.error.starts_with("strict mode: ") && row.error.contains("filament.radius = 2e-7"),
+        row.error.starts_with("strict mode: ")
+            && row.error.contains("filament.radius = 0.0000002: read as 2e-7 m"),
         "{}",
         row.error
     );

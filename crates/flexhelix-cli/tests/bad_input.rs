@@ -102,10 +102,12 @@ fn row(name: &'static str, run: Run, needles: &[&'static str]) -> Row {
     Row { name, run, files: vec![], needles: needles.to_vec() }
 }
 
+/// A polyline row: `resistance` of [`POLYLINE`] with slender-body theory (whose checks are the
+/// strictest; resistive-force theory shares the geometric ones).
 fn poly(name: &'static str, csv: &'static str, needles: &[&'static str]) -> Row {
     Row {
         name,
-        run: Run::Resistance(POLYLINE.into()),
+        run: Run::Resistance(format!("{POLYLINE}[hydrodynamics]\nmodel = \"sbt\"\n")),
         files: vec![("path.csv", csv)],
         needles: needles.to_vec(),
     }
@@ -451,7 +453,7 @@ fn rows() -> Vec<Row> {
             )),
             &[
                 "hydrodynamics.model = \"sbt\"",
-                "no segment count is stable",
+                "no segment count is allowed",
                 "filament_radius",
                 "model = \"rft\"",
             ],
@@ -537,7 +539,7 @@ fn rows() -> Vec<Row> {
         ),
         Row {
             name: "polyline_short_segments",
-            run: Resistance(format!("{POLYLINE}[hydrodynamics]\nsegments = 4\n")),
+            run: Resistance(format!("{POLYLINE}[hydrodynamics]\nmodel = \"sbt\"\nsegments = 4\n")),
             files: vec![("path.csv", "x_um,y_um,z_um\n0,0,0\n0.04,0,0\n0.1,0,0\n")],
             needles: vec![
                 "shortest slender-body segment is 2.000 a",
@@ -562,11 +564,25 @@ fn rows() -> Vec<Row> {
         poly(
             "polyline_tiny_edge",
             "x,y,z\n0,0,0\n1e-300,0,0\n1e-5,0,0\n",
-            &[
-                "filament.points: the edge from point 1 to point 2 is 0.000 a long (0e0 m)",
-                "stability limit 2.5 a",
-            ],
+            &["filament.points: the edge from point 1 to point 2 is 0.000 a long", "stability limit 2.5 a"],
         ),
+        // Resistive-force theory has no stability limit, but a repeated point has no direction.
+        Row {
+            name: "polyline_repeated_point_rft",
+            run: Resistance(POLYLINE.into()),
+            files: vec![("path.csv", "x,y,z\n0,0,0\n1e-300,0,0\n1e-5,0,0\n")],
+            needles: vec![
+                "filament.points",
+                "the edge from point 1 to point 2 is 1e-300 m long",
+                "a repeated point",
+            ],
+        },
+        Row {
+            name: "polyline_self_crossing_rft",
+            run: Resistance(POLYLINE.into()),
+            files: vec![("path.csv", "x_um,y_um,z_um\n0,0,0\n1,0,0\n0.5,0.5,0\n0.5,-0.5,0\n")],
+            needles: vec!["filament.points", "would pass through itself"],
+        },
         poly(
             "polyline_huge_coordinates",
             "x,y,z\n0,0,0\n1e200,0,0\n",

@@ -50,8 +50,9 @@ fn num(s: &str) -> f64 {
     s.parse().unwrap_or_else(|e| panic!("`{s}`: {e}"))
 }
 
-const FILES: [&str; 5] =
-    ["report.md", "summary.json", "table1.csv", "table1_convergence.csv", "stiffness.csv"];
+// errata.md: the report links to it, so it is copied beside the report.
+const FILES: [&str; 6] =
+    ["report.md", "summary.json", "table1.csv", "table1_convergence.csv", "stiffness.csv", "errata.md"];
 const FIGS: [&str; 6] = ["fig3", "fig4", "fig5", "fig6", "fig7", "fig8"];
 
 #[test]

@@ -90,13 +90,17 @@ fn a_bare_extension_and_a_bare_angular_velocity_warn() {
         Some(2)
     );
     assert!(
-        flexhelix(&dir, &["--strict", "stiffness", "case.toml", "--extension", "0.1 um"]).status.success()
+        // (1 nm: a larger extension infers a stiffness whose deflection is outside linear theory, a
+        // warning of its own.)
+        flexhelix(&dir, &["--strict", "stiffness", "case.toml", "--extension", "1 nm"]).status.success()
     );
     std::fs::write(dir.join("omega.toml"), CASE.replace("\"100 Hz\"", "100")).unwrap();
     let o = flexhelix(&dir, &["solve", "omega.toml", "--json"]);
     let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(
-        j["warnings"].to_string().contains("load.angular_velocity = 100: read as 100 rad/s"),
+        j["warnings"]
+            .to_string()
+            .contains("load.angular_velocity = 100 (line 15, column 20): read as 100 rad/s"),
         "{}",
         j["warnings"]
     );

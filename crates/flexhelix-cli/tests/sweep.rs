@@ -186,7 +186,8 @@ fn linear_and_log_ranges_hit_their_ends_exactly() {
     assert_eq!(rows.len(), 3);
     assert_eq!(si(&rows[0][1]), 2.4e-6);
     let turns: Vec<&str> = rows.iter().map(|r| r[2].as_str()).collect();
-    assert_eq!(turns, ["2.0", "3.0", "4.0"]);
+    // The shortest decimal that reads back: "2", not "2.0".
+    assert_eq!(turns, ["2", "3", "4"]);
 }
 
 /// The raw JSON text of `"key": value` in a pretty-printed document.

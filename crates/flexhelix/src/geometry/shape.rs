@@ -83,10 +83,24 @@ impl Shape {
                     });
                 }
                 let total = self.length();
+                let n = points.len();
                 for (k, (p, q)) in edges(points, *closed).iter().enumerate() {
-                    if norm(sub(*q, *p)) <= 1e-12 * total {
+                    let length = norm(sub(*q, *p));
+                    if !total.is_finite() || !length.is_finite() {
+                        return Err(GeometryError::PolylineTooLarge {
+                            from: k + 1,
+                            to: (k + 1) % n + 1,
+                            length,
+                        });
+                    }
+                    if length <= 1e-12 * total {
                         return Err(GeometryError::BadPolyline {
-                            reason: format!("edge {k} has zero length (repeated point)"),
+                            reason: format!(
+                                "the edge from point {} to point {} is {length:e} m long, less than 1e-12 of \
+                                 the polyline's length {total:e} m (a repeated point)",
+                                k + 1,
+                                (k + 1) % n + 1
+                            ),
                         });
                     }
                 }

@@ -13,7 +13,7 @@ pub mod keller_rubinow;
 pub mod rft;
 pub mod sbt;
 
-use crate::geometry::{CurveDiscretisation, Helix, Shape};
+use crate::geometry::{CurveDiscretisation, GeometryError, Helix, Shape};
 use crate::loads::{Basis, Distributed};
 use crate::numerics::vec3::{Vec3, ZERO};
 use keller_rubinow::{Ends, KrError, KrProblem, KrSolver};
@@ -138,7 +138,7 @@ pub enum HydroError {
     #[error("Keller-Rubinow slender-body theory: {0}")]
     KellerRubinow(#[from] KrError),
     #[error(transparent)]
-    Geometry(#[from] crate::geometry::GeometryError),
+    Geometry(#[from] GeometryError),
 }
 
 impl Model {
@@ -266,9 +266,13 @@ impl Model {
         };
         if self.kind() == ModelKind::Rft {
             // The slender-body builders check the centreline themselves.
-            shape.validate()?;
             if let Shape::Polyline { points, closed } = shape {
                 crate::geometry::check_polyline(points, *closed, filament_radius)?;
+            }
+            shape.validate()?;
+            let kappa = shape.max_curvature();
+            if filament_radius * kappa >= 1.0 {
+                return Err(GeometryError::TooThick { filament_radius, radius: 1.0 / kappa }.into());
             }
         }
         match *self {

@@ -107,8 +107,8 @@ pub(super) fn no_stable_reason(shape: &Shape, a: f64) -> String {
         why.push(format!(
             "following the curvature (h kappa <= {MAX_H_KAPPA}) needs N >= {resolve}, but the stability \
              limit h >= {H_MIN_OVER_A} a allows at most N = {stable}: the filament is too thick for its \
-             curvature (a kappa = {:.3}, allowed up to {:.1}); use a filament radius below {:e} m or model \
-             = \"rft\"",
+             curvature (a kappa = {:.3}, allowed up to {:.1}); use filament_radius below {:e} m or \
+             model = \"rft\"",
             a * kappa,
             MAX_H_KAPPA / H_MIN_OVER_A,
             // The largest a whose stability limit admits N = resolve: L / (H_MIN_OVER_A resolve).
