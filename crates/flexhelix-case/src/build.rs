@@ -2,6 +2,7 @@
 
 use crate::case::{Case, Filament, HelixExtent, Load};
 use flexhelix::geometry::{CurveDiscretisation, GeometryError, Helix, Shape};
+use flexhelix::hydro::keller_rubinow::KrError;
 use flexhelix::hydro::sbt::{H_MIN_OVER_A, SbtError};
 use flexhelix::hydro::{Model, ModelKind};
 use flexhelix::{LinearRod, LoadCase, NonlinearProblem, NonlinearRod, Problem, ProblemError, RestShape};
@@ -152,11 +153,11 @@ pub fn problem_error(case: &Case, e: &ProblemError) -> String {
         // One wording for every command: `resistance` reports the same errors through sbt_error.
         ProblemError::Sbt(e) => sbt_error(case, e),
         ProblemError::Nonlinear(flexhelix::NonlinearError::Sbt(e)) => sbt_error(case, e),
+        ProblemError::KellerRubinow(e) => kr_error(case, e),
+        ProblemError::Nonlinear(flexhelix::NonlinearError::KellerRubinow(e)) => {
+            format!("on the deformed shape (elasticity.theory = \"nonlinear\"): {}", kr_error(case, e))
+        }
         ProblemError::Nonlinear(e) => format!("elasticity.theory = \"nonlinear\": {e}"),
-        e @ ProblemError::NotOnDeformedShape { .. } => format!(
-            "hydrodynamics.model = \"{}\" with elasticity.theory = \"nonlinear\": {e}",
-            case.hydrodynamics.model.name()
-        ),
         ProblemError::TooLong { .. } => match &case.filament {
             Filament::Helix { extent: HelixExtent::Turns(n), .. } => format!("filament.turns = {n}: {e}"),
             Filament::Helix { extent: HelixExtent::Length(l), .. } => {
@@ -165,6 +166,28 @@ pub fn problem_error(case: &Case, e: &ProblemError) -> String {
             _ => e.to_string(),
         },
         e => e.to_string(),
+    }
+}
+
+/// The message of a Keller-Rubinow error, naming the case-file keys it is about.
+pub fn kr_error(case: &Case, e: &KrError) -> String {
+    let h = &case.hydrodynamics;
+    let given = |v: Option<usize>| v.map_or("automatic".to_string(), |n| n.to_string());
+    match e {
+        KrError::BadEnds { name, value, reason } => {
+            format!("hydrodynamics.{name} = {value:e} m (hydrodynamics.model = \"keller-rubinow\"): {reason}")
+        }
+        KrError::TooFine { .. } => format!(
+            "hydrodynamics.panels = {}, hydrodynamics.order = {} (hydrodynamics.model = \"keller-rubinow\"): {e}",
+            given(h.panels),
+            given(h.order)
+        ),
+        KrError::BadOrder { .. } | KrError::BadPanels { .. } | KrError::BadTolerance { .. } => {
+            format!("hydrodynamics.{e}")
+        }
+        KrError::BadPolyline { .. } => format!("filament.points: {e}"),
+        KrError::TooThick { .. } => format!("filament.filament_radius: {e}"),
+        e => format!("hydrodynamics.model = \"keller-rubinow\": {e}"),
     }
 }
 

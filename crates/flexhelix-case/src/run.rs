@@ -2,7 +2,7 @@
 //! entry and the Python bindings: the same checks, the same messages.
 
 use crate::CaseError;
-use crate::build::{self, problem_error, sbt_error};
+use crate::build::{self, kr_error, problem_error, sbt_error};
 use crate::case::{Case, Filament};
 use crate::report::{ResistanceReport, SolveReport, StiffnessReport};
 use flexhelix::hydro::{Model, ModelKind};
@@ -183,6 +183,7 @@ pub fn resistance_about_with(
     let r = model.resistance_matrix(&shape, a, eta, h.rft_lambda, about).map_err(|e| {
         Error::Invalid(match e {
             flexhelix::hydro::HydroError::Sbt(e) => sbt_error(case, &e),
+            flexhelix::hydro::HydroError::KellerRubinow(e) => kr_error(case, &e),
             e => e.to_string(),
         })
     })?;

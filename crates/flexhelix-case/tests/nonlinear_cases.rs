@@ -150,11 +150,6 @@ fn refusals_name_the_keys() {
              viscosity = \"1 mPa s\"\n[load]\n{load}\n{hydro}"
         )
     };
-    let e = error(&coil_nl(
-        "kind = \"axial-flow\"\nspeed = \"1 um/s\"",
-        "[hydrodynamics]\nmodel = \"keller-rubinow\"\n",
-    ));
-    assert!(e.contains("hydrodynamics.model") && e.contains("elasticity.theory"), "{e}");
     let e =
         error(&coil_nl("kind = \"end-force\"\nforce = \"1 pN\"\nline_of_action = [\"0 um\", \"1 um\"]", ""));
     assert!(e.contains("load.line_of_action") && e.contains("three"), "{e}");

@@ -724,6 +724,72 @@ fn rows() -> Vec<Row> {
         Resistance(base("radius = \"0.22 um\"", "radius = \"-1 um\"")),
         &["filament.radius = \"-1 um\"", "positive length"],
     ));
+    // --- Keller-Rubinow keys ------------------------------------------------------------------
+    let kr = |extra: &str| format!("{BASE}\n[hydrodynamics]\nmodel = \"keller-rubinow\"\n{extra}");
+    let kr_poly = |closed: bool| {
+        let p = if closed {
+            POLYLINE.replace("points = \"path.csv\"", "points = \"path.csv\"\nclosed = true")
+        } else {
+            POLYLINE.to_string()
+        };
+        format!("{p}\n[hydrodynamics]\nmodel = \"keller-rubinow\"\n")
+    };
+    v.extend([
+        row(
+            "kr_ends_unknown",
+            Solve(kr("ends = \"round\"")),
+            &["hydrodynamics.ends = \"round\"", "cap", "spheroid"],
+        ),
+        row(
+            "kr_cap_length_with_spheroid",
+            Solve(kr("ends = \"spheroid\"\ncap_length = \"0.1 um\"")),
+            &["hydrodynamics.cap_length", "ends = \"cap\" only"],
+        ),
+        row(
+            "kr_cap_length_below_2a",
+            Solve(kr("cap_length = \"0.015 um\"")),
+            &["hydrodynamics.cap_length = 1.5e-8 m", "at least 2 a", "ill-posed"],
+        ),
+        row(
+            "kr_cap_length_longer_than_half",
+            Resistance(kr("cap_length = \"3 um\"")),
+            &["hydrodynamics.cap_length = 3e-6 m", "shorter than half the filament length"],
+        ),
+        row("kr_panels_zero", Solve(kr("panels = 0")), &["hydrodynamics.panels = 0", "at least"]),
+        row("kr_order_too_high", Solve(kr("order = 40")), &["hydrodynamics.order = 40", "must be in"]),
+        row("kr_order_too_low", Resistance(kr("order = 1")), &["hydrodynamics.order = 1", "must be in"]),
+        row(
+            "kr_finer_than_the_radius",
+            Solve(kr("panels = 400\norder = 16")),
+            &["hydrodynamics.panels = 400", "hydrodynamics.order = 16", "ill-posed", "below the minimum 1 a"],
+        ),
+        row(
+            "kr_tolerance_out_of_range",
+            Solve(kr("tolerance = 0.5")),
+            &["hydrodynamics.tolerance = 0.5", "[1e-12, 1e-2]"],
+        ),
+        Row {
+            name: "kr_polyline_kinked",
+            run: Resistance(kr_poly(false)),
+            files: vec![("path.csv", "x_um,y_um,z_um\n0,0,0\n1,0,0\n2,0,0\n2,1,0\n2,2,0\n")],
+            needles: vec!["filament.points", "turns by 90.0 deg at point 2", "kinked or too coarse"],
+        },
+        Row {
+            name: "kr_polyline_coarse_ring",
+            run: Resistance(kr_poly(true)),
+            files: vec![(
+                "path.csv",
+                "x_um,y_um,z_um\n1,0,0\n0.5,0.866,0\n-0.5,0.866,0\n-1,0,0\n-0.5,-0.866,0\n0.5,-0.866,0\n",
+            )],
+            needles: vec!["filament.points", "turns by 60.0 deg", "kinked or too coarse; add points"],
+        },
+        Row {
+            name: "kr_polyline_uneven",
+            run: Resistance(kr_poly(false)),
+            files: vec![("path.csv", "x_um,y_um,z_um\n0,0,0\n1,0,0\n1.1,0,0\n2.1,0,0\n")],
+            needles: vec!["filament.points", "differ in length by a factor", "resample the polyline"],
+        },
+    ]);
     v
 }
 

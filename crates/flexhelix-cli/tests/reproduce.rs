@@ -50,8 +50,14 @@ fn num(s: &str) -> f64 {
     s.parse().unwrap_or_else(|e| panic!("`{s}`: {e}"))
 }
 
-const FILES: [&str; 5] =
-    ["report.md", "summary.json", "table1.csv", "table1_convergence.csv", "stiffness.csv"];
+const FILES: [&str; 6] = [
+    "report.md",
+    "summary.json",
+    "table1.csv",
+    "table1_convergence.csv",
+    "table1_converged.csv",
+    "stiffness.csv",
+];
 const FIGS: [&str; 6] = ["fig3", "fig4", "fig5", "fig6", "fig7", "fig8"];
 
 #[test]
@@ -420,4 +426,62 @@ fn table1_convergence_is_written_and_the_turn_reading_fits_the_printed_values() 
     assert_eq!(body.len(), 16);
     let report = std::fs::read_to_string(r.dir.join("report.md")).unwrap();
     assert!(report.contains("Table I against the number of segments") && report.contains("Best fit"));
+}
+
+#[test]
+fn converged_table_one_sits_beside_the_papers_method() {
+    let r = run();
+    let (header, rows) = read_csv(&r.dir.join("table1_converged.csv"));
+    assert_eq!(
+        header,
+        [
+            "ends",
+            "open_axial",
+            "open_rotational",
+            "close_axial",
+            "close_rotational",
+            "resolution_open",
+            "resolution_close"
+        ]
+    );
+    let ends: Vec<&str> = rows.iter().map(|x| x[0].as_str()).collect();
+    assert_eq!(ends, ["cap 5a", "cap 10a", "cap 20a", "spheroid"]);
+    let v: Vec<[f64; 4]> = rows.iter().map(|x| [num(&x[1]), num(&x[2]), num(&x[3]), num(&x[4])]).collect();
+    let s: Value =
+        serde_json::from_str(&std::fs::read_to_string(r.dir.join("summary.json")).unwrap()).unwrap();
+    let t = &s["table1"];
+    let sbt = [
+        t["open"]["axial"].as_f64().unwrap(),
+        t["open"]["rotational"].as_f64().unwrap(),
+        t["close"]["axial"].as_f64().unwrap(),
+        t["close"]["rotational"].as_f64().unwrap(),
+    ];
+    let printed = [0.7869, 0.9917, 0.2362, 0.3742];
+    // Keller-Rubinow, caps of 5a, measured by the library's own Table I test
+    // (crates/flexhelix/tests/keller_rubinow_table.rs; force densities as 4096 segment means,
+    // no rotlet): the CLI's path (panel interpolant, rotlet) agrees to the cap model's spread.
+    let library = [0.7718, 0.9907, 0.2341, 0.3820];
+    for i in 0..4 {
+        let caps = [v[0][i], v[1][i], v[2][i]];
+        assert!((caps[0] / library[i] - 1.0).abs() < 1e-3, "{i}: {} vs {}", caps[0], library[i]);
+        assert!((caps[0] / sbt[i] - 1.0).abs() < 0.03, "{i}: KR {} vs sbt {}", caps[0], sbt[i]);
+        assert!((caps[0] / printed[i] - 1.0).abs() < 0.05, "{i}: KR {} vs printed {}", caps[0], printed[i]);
+        let (lo, hi) = caps.iter().fold((f64::MAX, f64::MIN), |(a, b), x| (a.min(*x), b.max(*x)));
+        assert!((hi - lo) / lo < 0.01, "{i}: {caps:?}");
+        // The spheroid is a thinner body: less drag, a smaller ratio.
+        assert!(v[3][i] < lo, "{i}: spheroid {} vs caps {caps:?}", v[3][i]);
+    }
+    let conv = s["table1_converged"].as_array().unwrap();
+    assert_eq!(conv.len(), 4);
+    assert_eq!(conv[0]["open"]["axial"].as_f64().unwrap(), v[0][0]);
+    let report = std::fs::read_to_string(r.dir.join("report.md")).unwrap();
+    let i = report.find("## Table I, converged (Keller-Rubinow").expect("converged section");
+    let section = &report[i..];
+    // The distances stated in per cent: printed and the paper's method from caps of 5a.
+    let pct = |x: f64, base: f64| format!("{:+.2} %", 100.0 * (x / base - 1.0));
+    assert!(section.contains(&format!("| open, axial | 0.7869 | {:.4} |", sbt[0])), "{section}");
+    for i in 0..4 {
+        assert!(section.contains(&pct(printed[i], v[0][i])), "{i}: {section}");
+        assert!(section.contains(&pct(sbt[i], v[0][i])), "{i}: {section}");
+    }
 }

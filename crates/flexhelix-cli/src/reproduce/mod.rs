@@ -26,6 +26,8 @@ use crate::plot::{self, Axis, Chart, LegendPosition, LineStyle, Marker, PALETTE,
 use anyhow::Context;
 use flexhelix::closed_form;
 use flexhelix::geometry::{CurveDiscretisation, Shape};
+use flexhelix::hydro::Resolution;
+use flexhelix::hydro::keller_rubinow::Ends;
 use flexhelix::hydro::sbt::{Collocation, SbtProblem, SbtSolver};
 use flexhelix::numerics::vec3::{Vec3, ZERO, scale};
 use flexhelix::{
@@ -74,7 +76,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<()> {
     } else {
         let st = &summary.stiffness;
         println!(
-            "wrote report.md, errata.md, summary.json, table1.csv, table1_convergence.csv, stiffness.csv and fig3-fig8 (csv, svg, png) to {}",
+            "wrote report.md, errata.md, summary.json, table1.csv, table1_convergence.csv, table1_converged.csv, stiffness.csv and fig3-fig8 (csv, svg, png) to {}",
             args.out.display()
         );
         println!(
@@ -106,7 +108,12 @@ pub fn reproduce(args: &ReproduceArgs, sbt: Option<Collocation>) -> anyhow::Resu
     let dir = &args.out;
     prepare_dir(dir, args.force)?;
     let grid = alpha_grid(FIG_POINTS);
-    let total = (FigureF::ALL.len() * grid.len() + 6 + 4 + 4 + 2 * 2 * CONVERGENCE_SEGMENTS.len()) as u64;
+    let total = (FigureF::ALL.len() * grid.len()
+        + 6
+        + 4
+        + 4
+        + 2 * 2 * CONVERGENCE_SEGMENTS.len()
+        + 4 * CONVERGED_ENDS.len()) as u64;
     let pb = progress(args.quiet, total, "{msg:<28} [{bar:40}] {pos}/{len} {elapsed}");
     let tick = || pb.inc(1);
     let sbt = match sbt {
@@ -257,6 +264,33 @@ pub fn reproduce(args: &ReproduceArgs, sbt: Option<Collocation>) -> anyhow::Resu
     )?;
     write_atomic(&dir.join("table1_convergence.csv"), &bytes)?;
 
+    // Table I converged (Keller-Rubinow), with the end-treatment sensitivity.
+    pb.set_message("Table I converged (Keller-Rubinow)");
+    let converged = if sbt.axial_open.is_some() { table1_converged(&tick)? } else { Vec::new() };
+    let bytes = csv_bytes(
+        &[
+            "ends",
+            "open_axial",
+            "open_rotational",
+            "close_axial",
+            "close_rotational",
+            "resolution_open",
+            "resolution_close",
+        ],
+        converged.iter().map(|r| {
+            vec![
+                r.ends.clone(),
+                opt(r.open.axial),
+                opt(r.open.rotational),
+                opt(r.close.axial),
+                opt(r.close.rotational),
+                r.resolution[0].clone(),
+                r.resolution[1].clone(),
+            ]
+        }),
+    )?;
+    write_atomic(&dir.join("table1_converged.csv"), &bytes)?;
+
     // Stiffness.
     pb.set_message("stiffness");
     let st = stiffness(sbt)?;
@@ -317,6 +351,7 @@ pub fn reproduce(args: &ReproduceArgs, sbt: Option<Collocation>) -> anyhow::Resu
             small_parameter: st.small_parameter,
         },
         table1_convergence: convergence,
+        table1_converged: converged,
         figures,
         wall_time_s: wall,
     };
@@ -325,6 +360,9 @@ pub fn reproduce(args: &ReproduceArgs, sbt: Option<Collocation>) -> anyhow::Resu
     write_atomic(&dir.join(ERRATA), errata_for_output().as_bytes())?;
     let mut report = report_md(&captions, &curves, &eqs, &table, &st, wall);
     report.push_str(&convergence_md(&summary.table1_convergence));
+    if !summary.table1_converged.is_empty() {
+        report.push_str(&converged_md(&summary.table1_converged, &table));
+    }
     write_atomic(&dir.join("report.md"), report.as_bytes())?;
     tick();
     pb.finish_and_clear();

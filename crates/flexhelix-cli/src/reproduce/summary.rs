@@ -7,6 +7,9 @@ pub struct Summary {
     pub table1: Table1Summary,
     /// Table I against the segment counts, both lambda readings and both collocation rules.
     pub table1_convergence: Vec<ConvergenceRow>,
+    /// Table I converged (Keller-Rubinow), one row per end treatment (empty without the
+    /// slender-body parts).
+    pub table1_converged: Vec<ConvergedRow>,
     pub stiffness: StiffnessSummary,
     pub figures: std::collections::BTreeMap<String, FigureFiles>,
     /// Wall time of the run up to writing the report, s.

@@ -248,3 +248,134 @@ pub fn convergence_md(rows: &[ConvergenceRow]) -> String {
     );
     s
 }
+
+/// Target accuracy of the converged Table I column (the automatic Keller-Rubinow resolution;
+/// tolerance 1e-8 moves the ratios by less than the cap model's spread, docs/sbt.md).
+pub const CONVERGED_TOLERANCE: f64 = 1e-6;
+
+/// The end treatments of the converged column: caps of 5a (the default), 10a, 20a, and the
+/// prolate spheroid (cap lengths in filament radii; None for the spheroid).
+pub const CONVERGED_ENDS: [Option<f64>; 4] = [Some(5.0), Some(10.0), Some(20.0), None];
+
+/// One end treatment of the converged Table I: dz_KR / dz_RFT (lambda = turn) of the four
+/// entries, Keller-Rubinow force and rotlet densities loading the linear rod
+/// (`model = "keller-rubinow"` of `flexhelix solve`).
+#[derive(Debug, Clone, Serialize)]
+pub struct ConvergedRow {
+    /// "cap 5a", ..., "spheroid".
+    pub ends: String,
+    pub open: Pair,
+    pub close: Pair,
+    /// Interior panels x nodes per panel (open, close).
+    pub resolution: [String; 2],
+}
+
+/// The converged Table I column, one row per [`CONVERGED_ENDS`].
+pub fn table1_converged(tick: &dyn Fn()) -> anyhow::Result<Vec<ConvergedRow>> {
+    let mut rows = Vec::new();
+    for cap in CONVERGED_ENDS {
+        let mut ratio = |flow: &'static str, coil: &'static str| -> anyhow::Result<(f64, String)> {
+            let rft = table1_problem(flow, coil, RftLambda::Turn)?;
+            let a = rft.helix.filament_radius();
+            let ends = Some(cap.map_or(Ends::Spheroid, |c| Ends::Cap { length: c * a }));
+            let kr = Problem {
+                model: Model::KellerRubinow {
+                    ends,
+                    tolerance: CONVERGED_TOLERANCE,
+                    panels: None,
+                    order: None,
+                },
+                ..rft
+            };
+            let sol = kr.solve().with_context(|| format!("Keller-Rubinow, {flow} {coil}"))?;
+            tick();
+            let res = match sol.resolution {
+                Resolution::Panels { panels, order } => format!("{panels}x{order}"),
+                r => anyhow::bail!("internal error: Keller-Rubinow resolution {r:?}"),
+            };
+            Ok((sol.extension.dz / rft.solve()?.extension.dz, res))
+        };
+        let (oa, ro) = ratio("axial", "open")?;
+        let (or, _) = ratio("rotational", "open")?;
+        let (ca, rc) = ratio("axial", "close")?;
+        let (cr, _) = ratio("rotational", "close")?;
+        rows.push(ConvergedRow {
+            ends: cap.map_or("spheroid".to_string(), |c| format!("cap {c}a")),
+            open: Pair { axial: Some(oa), rotational: Some(or) },
+            close: Pair { axial: Some(ca), rotational: Some(cr) },
+            resolution: [ro, rc],
+        });
+    }
+    Ok(rows)
+}
+
+/// Markdown section of the converged Table I beside the printed values and the paper's method
+/// (`table`: the Table I entries of this run), with their distances from the converged
+/// default-cap values in per cent.
+pub fn converged_md(rows: &[ConvergedRow], table: &[Table1Entry]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "\n## Table I, converged (Keller-Rubinow slender-body theory)\n");
+    let _ = writeln!(
+        s,
+        "dz_KR/dz_RFT (lambda = turn): Keller-Rubinow/Johnson slender-body theory on spectral panels, \
+         automatic resolution for tolerance {CONVERGED_TOLERANCE:e}, force and rotlet densities loading \
+         the linear rod (`model = \"keller-rubinow\"`), for the end treatments caps of 5a (default), 10a, \
+         20a and a prolate spheroid (`table1_converged.csv`; docs/sbt.md for the method and why caps \
+         converge only to a spread of ~2e-4).\n"
+    );
+    let entries: [(&str, &str, &str); 4] = [
+        ("open, axial", "axial", "open"),
+        ("open, rotational", "rotational", "open"),
+        ("close, axial", "axial", "close"),
+        ("close, rotational", "rotational", "close"),
+    ];
+    let pick = |r: &ConvergedRow, flow: &str, coil: &str| -> Option<f64> {
+        let p = if coil == "open" { &r.open } else { &r.close };
+        if flow == "axial" { p.axial } else { p.rotational }
+    };
+    let entry = |flow: &str, coil: &str| {
+        table.iter().find(|e| e.rft_lambda == "turn" && e.flow == flow && e.coil == coil)
+    };
+    let f = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{v:.4}"));
+    let pct = |x: Option<f64>, reference: Option<f64>| match (x, reference) {
+        (Some(x), Some(r)) => format!("{:+.2} %", 100.0 * (x / r - 1.0)),
+        _ => "—".to_string(),
+    };
+    let mut header = "| ratio | printed | paper's method (sbt) |".to_string();
+    for r in rows {
+        let _ = write!(header, " KR {} |", r.ends);
+    }
+    let _ = writeln!(s, "{header} printed vs KR cap 5a | paper's method vs KR cap 5a | cap spread |");
+    let _ = writeln!(s, "|{}", " --- |".repeat(6 + rows.len()));
+    for (name, flow, coil) in entries {
+        let e = entry(flow, coil);
+        let printed = e.map(|e| e.printed);
+        let sbt = e.and_then(|e| e.ratio);
+        let kr: Vec<Option<f64>> = rows.iter().map(|r| pick(r, flow, coil)).collect();
+        let base = kr.first().copied().flatten();
+        let caps: Vec<f64> =
+            rows.iter().filter(|r| r.ends != "spheroid").filter_map(|r| pick(r, flow, coil)).collect();
+        let spread = match (caps.iter().copied().reduce(f64::min), caps.iter().copied().reduce(f64::max)) {
+            (Some(lo), Some(hi)) => format!("{:.2} %", 100.0 * (hi - lo) / lo),
+            _ => "—".to_string(),
+        };
+        let mut line = format!("| {name} | {} | {} |", f(printed), f(sbt));
+        for v in &kr {
+            let _ = write!(line, " {} |", f(*v));
+        }
+        let _ = writeln!(s, "{line} {} | {} | {spread} |", pct(printed, base), pct(sbt, base));
+    }
+    let resolution: Vec<String> = rows
+        .iter()
+        .map(|r| format!("{}: {} (open), {} (close)", r.ends, r.resolution[0], r.resolution[1]))
+        .collect();
+    let _ = writeln!(
+        s,
+        "\nPercentages are relative to the converged default (caps of 5a). The cap spread is the largest \
+         relative difference between caps of 5a, 10a and 20a; the spheroid is a thinner body (its radius \
+         tapers over the whole length), not a refinement. Resolution (interior panels x nodes): {}.",
+        resolution.join("; ")
+    );
+    s
+}

@@ -218,7 +218,12 @@ impl Model {
 
     /// The Keller-Rubinow problem of a shape for this model (`self` must be
     /// [`Model::KellerRubinow`]).
-    fn kr_problem(&self, shape: Shape, filament_radius: f64, viscosity: f64) -> Result<KrProblem, KrError> {
+    pub(crate) fn kr_problem(
+        &self,
+        shape: Shape,
+        filament_radius: f64,
+        viscosity: f64,
+    ) -> Result<KrProblem, KrError> {
         let mut b = KrProblem::builder(shape, filament_radius, viscosity);
         if let Model::KellerRubinow { ends, tolerance, panels, order } = *self {
             b = b.tolerance(tolerance);

@@ -57,10 +57,6 @@ pub enum ProblemError {
     BadSusceptibility(f64),
     #[error("end moment {0:?} must be finite")]
     BadMoment(Vec3),
-    #[error(
-        "the {model} model is not available on the deformed shape (theory = \"nonlinear\"): use \"sbt\" or \"rft\""
-    )]
-    NotOnDeformedShape { model: &'static str },
     /// The geometrically exact rod's errors (no convergence, self-contact, discretisation).
     #[error("{0}")]
     Nonlinear(crate::rod::nonlinear::NonlinearError),

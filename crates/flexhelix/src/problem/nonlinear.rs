@@ -8,7 +8,7 @@ use crate::hydro::{Model, Resolution};
 use crate::loads::Loading;
 use crate::numerics::vec3::{Vec3, ZERO, add, cross, norm, scale};
 use crate::rod::nonlinear::{
-    Branch, ContinuationOptions, DeadForce, EndLoad, FieldTorque, LoadSet, Motion, NonlinearError,
+    Branch, ContinuationOptions, DeadForce, EndLoad, FieldTorque, KrDrag, LoadSet, Motion, NonlinearError,
     NonlinearRod, NonlinearSolution, NonlinearWarning, NonlocalLoad, RestCurve, RestShape, RftDrag, SbtDrag,
     Scaling, SolverStats,
 };
@@ -139,13 +139,14 @@ impl NonlinearProblem {
 
     /// The loads per unit load parameter and the load parameter (the load's magnitude): drag of
     /// the flow or of the rotation on the deformed shape (RFT with the rest shape's
-    /// coefficients, or SBT re-solved on the deformed centreline), dead weight, the field torque
+    /// coefficients, or SBT or Keller-Rubinow (with its rotlet) re-solved on the deformed
+    /// centreline), dead weight, the field torque
     /// N = chi_a (d3.E)(d3 x E) (Eq. 22) on the deformed tangent, the dead end force along its
     /// line of action plus the dead end couple (scaled with the force).
     ///
     /// # Errors
-    /// A zero or non-finite direction, a non-finite magnitude, a missing viscosity, a model the
-    /// deformed shape does not take (Keller-Rubinow), the hydrodynamic model's errors.
+    /// A zero or non-finite direction, a non-finite magnitude, a missing viscosity, the
+    /// hydrodynamic model's errors.
     pub fn loads(&self) -> Result<(LoadSet, f64), ProblemError> {
         self.resolved_loads().map(|(l, m, _)| (l, m))
     }
@@ -173,7 +174,17 @@ impl NonlinearProblem {
                     Ok(LoadSet::new().with_nonlocal(NonlocalLoad { hydro: Arc::new(drag), motion }))
                 }
                 Model::KellerRubinow { .. } => {
-                    Err(ProblemError::NotOnDeformedShape { model: "keller-rubinow" })
+                    let rest = crate::rod::nonlinear::kr::rest_shape(&self.rest);
+                    let problem =
+                        self.model.kr_problem(rest, self.rest.filament_radius(), self.viscosity()?)?;
+                    let drag = KrDrag::new(&problem, rft)?;
+                    let r = drag.resolution();
+                    resolution = Resolution::Panels { panels: r.panels, order: r.order };
+                    let set = match motion {
+                        Motion::Rotation { omega, .. } => LoadSet::new().with_local(drag.rotlet(omega)),
+                        Motion::Flow { .. } => LoadSet::new(),
+                    };
+                    Ok(set.with_nonlocal(NonlocalLoad { hydro: Arc::new(drag), motion }))
                 }
             }
         };

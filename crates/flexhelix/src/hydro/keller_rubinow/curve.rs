@@ -1,5 +1,6 @@
-//! Smooth centrelines parametrised by arc length: helix, straight rod, ring, and the cubic
-//! spline through a polyline ([`crate::geometry::Shape`] is the input type).
+//! Smooth centrelines parametrised by arc length: helix, straight rod, ring, the cubic spline
+//! through a polyline ([`crate::geometry::Shape`] is the input type), and any open centreline
+//! given by the caller ([`ArcLengthCurve`]: the deformed rod).
 
 use super::KrError;
 use super::spline::Spline;
@@ -17,12 +18,39 @@ pub const MAX_SPLINE_POINTS: usize = 100_000;
 /// a must be below this fraction of the smallest radius of curvature.
 const MAX_THICKNESS: f64 = 0.5;
 
-#[derive(Debug, Clone, PartialEq)]
+/// An open centreline parametrised by arc length, given by the caller (e.g. the deformed
+/// centreline of the nonlinear rod): it takes the dense solver.
+pub trait ArcLengthCurve: Send + Sync + std::fmt::Debug {
+    /// Contour length L (m).
+    fn length(&self) -> f64;
+    /// r(s), 0 <= s <= L.
+    fn position(&self, s: f64) -> Vec3;
+    /// Unit tangent t(s) = dr/ds.
+    fn tangent(&self, s: f64) -> Vec3;
+    /// Largest curvature |dt/ds|; by default sampled by central differences of the tangent at
+    /// [`CURVATURE_SAMPLES`] points.
+    fn max_curvature(&self) -> f64 {
+        let l = self.length();
+        let h = l / CURVATURE_SAMPLES as f64;
+        (1..CURVATURE_SAMPLES)
+            .map(|i| {
+                let s = h * i as f64;
+                norm(sub(self.tangent(s + 0.5 * h), self.tangent(s - 0.5 * h))) / h
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Samples of the default [`ArcLengthCurve::max_curvature`].
+pub const CURVATURE_SAMPLES: usize = 2048;
+
+#[derive(Debug, Clone)]
 pub(crate) enum Curve {
     Helix(Helix),
     Straight { length: f64 },
     Ring { radius: f64 },
     Spline(Spline),
+    General(std::sync::Arc<dyn ArcLengthCurve>),
 }
 
 fn positive(name: &'static str, value: f64) -> Result<(), KrError> {
@@ -32,18 +60,45 @@ fn positive(name: &'static str, value: f64) -> Result<(), KrError> {
 
 impl Curve {
     pub(crate) fn from_shape(shape: &Shape, radius: f64) -> Result<Curve, KrError> {
-        let curve = match shape {
-            Shape::Helix { helix, .. } => Curve::Helix(*helix),
-            Shape::Straight { length } => {
-                positive("length", *length)?;
-                Curve::Straight { length: *length }
+        Self::checked(
+            match shape {
+                Shape::Helix { helix, .. } => Curve::Helix(*helix),
+                Shape::Straight { length } => {
+                    positive("length", *length)?;
+                    Curve::Straight { length: *length }
+                }
+                Shape::Ring { radius: r, .. } => {
+                    positive("radius", *r)?;
+                    Curve::Ring { radius: *r }
+                }
+                Shape::Polyline { points, closed } => Curve::Spline(polyline_spline(points, *closed)?),
+            },
+            radius,
+        )
+    }
+
+    /// A caller's centreline, checked: positive finite length, finite unit tangents.
+    pub(crate) fn general(curve: std::sync::Arc<dyn ArcLengthCurve>, radius: f64) -> Result<Curve, KrError> {
+        positive("length", curve.length())?;
+        let l = curve.length();
+        for i in 0..=64 {
+            let s = l * i as f64 / 64.0;
+            let (r, t) = (curve.position(s), curve.tangent(s));
+            if !crate::numerics::vec3::is_finite(r) || !crate::numerics::vec3::is_finite(t) {
+                return Err(KrError::NonFinite {
+                    what: format!("centreline position or tangent at s = {s:e} m"),
+                });
             }
-            Shape::Ring { radius: r, .. } => {
-                positive("radius", *r)?;
-                Curve::Ring { radius: *r }
+            if (norm(t) - 1.0).abs() > 1e-6 {
+                return Err(KrError::NonFinite {
+                    what: format!("centreline tangent at s = {s:e} m (|t| = {} is not 1)", norm(t)),
+                });
             }
-            Shape::Polyline { points, closed } => Curve::Spline(polyline_spline(points, *closed)?),
-        };
+        }
+        Self::checked(Curve::General(curve), radius)
+    }
+
+    fn checked(curve: Curve, radius: f64) -> Result<Curve, KrError> {
         let kappa = curve.max_curvature();
         if radius * kappa >= MAX_THICKNESS {
             return Err(KrError::TooThick {
@@ -61,6 +116,7 @@ impl Curve {
             Curve::Straight { length } => *length,
             Curve::Ring { radius } => 2.0 * PI * radius,
             Curve::Spline(s) => s.length(),
+            Curve::General(c) => c.length(),
         }
     }
 
@@ -74,7 +130,7 @@ impl Curve {
 
     /// True for the curves that one screw motion maps onto themselves shifted in s.
     pub(crate) fn screw_symmetric(&self) -> bool {
-        !matches!(self, Curve::Spline(_))
+        !matches!(self, Curve::Spline(_) | Curve::General(_))
     }
 
     /// Spline knots (interior, ascending), which become panel breakpoints.
@@ -94,6 +150,7 @@ impl Curve {
                 [radius * cs, radius * sn, 0.0]
             }
             Curve::Spline(sp) => sp.position(s),
+            Curve::General(c) => c.position(s),
         }
     }
 
@@ -107,8 +164,8 @@ impl Curve {
                 let (sn, cs) = (s / radius).sin_cos();
                 Frame { n: [-cs, -sn, 0.0], b: [0.0, 0.0, 1.0], t: [-sn, cs, 0.0] }
             }
-            Curve::Spline(sp) => {
-                let t = sp.tangent(s);
+            Curve::Spline(_) | Curve::General(_) => {
+                let t = self.tangent(s);
                 let pick = if t[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
                 let n = normalize(sub(pick, crate::numerics::vec3::scale(dot(pick, t), t)));
                 Frame { n, b: cross(t, n), t }
@@ -119,6 +176,7 @@ impl Curve {
     pub(crate) fn tangent(&self, s: f64) -> Vec3 {
         match self {
             Curve::Spline(sp) => sp.tangent(s),
+            Curve::General(c) => c.tangent(s),
             _ => self.frame(s).t,
         }
     }
@@ -141,6 +199,7 @@ impl Curve {
                 }
                 k
             }
+            Curve::General(c) => c.max_curvature(),
         }
     }
 

@@ -47,6 +47,12 @@ impl Ends {
         Ok(())
     }
 
+    /// a(s)^2 of an open filament of length L and largest radius a with these ends (it sets
+    /// Lambda(s) and the rotlet 4 pi mu a(s)^2).
+    pub fn radius_squared(&self, radius: f64, length: f64, s: f64) -> f64 {
+        radius_squared(Some(*self), radius, length, s)
+    }
+
     /// Cap length (the end breakpoint of the panel layout), if any.
     pub(crate) fn cap(&self) -> Option<f64> {
         match *self {

@@ -30,7 +30,7 @@ mod solver;
 mod spline;
 mod structured;
 
-pub use curve::{MAX_EDGE_RATIO, MAX_SPLINE_POINTS, MAX_TURNING_ANGLE};
+pub use curve::{ArcLengthCurve, CURVATURE_SAMPLES, MAX_EDGE_RATIO, MAX_SPLINE_POINTS, MAX_TURNING_ANGLE};
 pub use ends::{DEFAULT_CAP_OVER_RADIUS, Ends};
 pub use panels::{MAX_ORDER, MIN_CAP_OVER_RADIUS, MIN_ORDER, MIN_SPACING_OVER_RADIUS, Panel};
 pub use problem::{DEFAULT_TOLERANCE, KrProblem, KrProblemBuilder, Resolution};

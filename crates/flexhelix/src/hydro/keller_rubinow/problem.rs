@@ -1,7 +1,7 @@
 //! A Keller–Rubinow problem: centreline, radius profile, viscosity and resolution.
 
 use super::KrError;
-use super::curve::Curve;
+use super::curve::{ArcLengthCurve, Curve};
 use super::ends::Ends;
 use super::operator::Operator;
 use super::panels::{self, Panel};
@@ -36,10 +36,17 @@ pub struct Resolution {
     pub automatic: bool,
 }
 
+/// What a problem's centreline is given as.
+#[derive(Debug, Clone)]
+enum Source {
+    Shape(Shape),
+    Curve(Arc<dyn ArcLengthCurve>),
+}
+
 /// Builder of [`KrProblem`].
 #[derive(Debug, Clone)]
 pub struct KrProblemBuilder {
-    shape: Shape,
+    source: Source,
     radius: f64,
     viscosity: f64,
     ends: Option<Ends>,
@@ -76,7 +83,10 @@ impl KrProblemBuilder {
         if !(1e-12..=1e-2).contains(&self.tolerance) {
             return Err(KrError::BadTolerance { value: self.tolerance });
         }
-        let curve = Arc::new(Curve::from_shape(&self.shape, self.radius)?);
+        let curve = Arc::new(match &self.source {
+            Source::Shape(shape) => Curve::from_shape(shape, self.radius)?,
+            Source::Curve(c) => Curve::general(c.clone(), self.radius)?,
+        });
         let length = curve.length();
         let closed = curve.closed();
         let ends = if closed { None } else { Some(self.ends.unwrap_or(Ends::default_cap(self.radius))) };
@@ -129,7 +139,7 @@ impl KrProblemBuilder {
             op: Arc::new(op),
             viscosity: self.viscosity,
             resolution: Resolution { panels: interior, order, automatic },
-            shape: self.shape,
+            source: self.source,
             tolerance: self.tolerance,
         })
     }
@@ -164,7 +174,7 @@ pub struct KrProblem {
     pub(crate) op: Arc<Operator>,
     viscosity: f64,
     resolution: Resolution,
-    shape: Shape,
+    source: Source,
     tolerance: f64,
 }
 
@@ -172,8 +182,22 @@ impl KrProblem {
     /// Problem for `shape` (helix, straight rod, ring, or polyline through a spline) of filament
     /// radius `radius` (m) in a fluid of `viscosity` (Pa s).
     pub fn builder(shape: Shape, radius: f64, viscosity: f64) -> KrProblemBuilder {
+        Self::builder_from(Source::Shape(shape), radius, viscosity)
+    }
+
+    /// Problem for an open centreline given by the caller (e.g. the deformed rod,
+    /// `rod::nonlinear::KrDrag`); it takes the dense solver. Same options as [`Self::builder`].
+    pub fn builder_for_curve(
+        curve: Arc<dyn ArcLengthCurve>,
+        radius: f64,
+        viscosity: f64,
+    ) -> KrProblemBuilder {
+        Self::builder_from(Source::Curve(curve), radius, viscosity)
+    }
+
+    fn builder_from(source: Source, radius: f64, viscosity: f64) -> KrProblemBuilder {
         KrProblemBuilder {
-            shape,
+            source,
             radius,
             viscosity,
             ends: None,
@@ -186,7 +210,7 @@ impl KrProblem {
     /// The same problem with 1.5 x the interior panels and 4 more nodes per panel: the reference
     /// for an error estimate.
     pub fn refined(&self) -> Result<KrProblem, KrError> {
-        let mut b = KrProblem::builder(self.shape.clone(), self.radius(), self.viscosity)
+        let mut b = KrProblem::builder_from(self.source.clone(), self.radius(), self.viscosity)
             .panels((self.resolution.panels * 3).div_ceil(2))
             .order((self.resolution.order + 4).min(panels::MAX_ORDER))
             .tolerance(self.tolerance);
@@ -196,8 +220,12 @@ impl KrProblem {
         b.build()
     }
 
-    pub fn shape(&self) -> &Shape {
-        &self.shape
+    /// The shape the problem was built from (None for a caller's [`ArcLengthCurve`]).
+    pub fn shape(&self) -> Option<&Shape> {
+        match &self.source {
+            Source::Shape(s) => Some(s),
+            Source::Curve(_) => None,
+        }
     }
     pub fn length(&self) -> f64 {
         self.op.length()

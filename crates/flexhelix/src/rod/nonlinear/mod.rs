@@ -26,6 +26,7 @@ mod deformation;
 pub mod elliptic;
 pub mod gauss;
 pub mod hydro;
+pub mod kr;
 mod linalg;
 mod linearised;
 pub mod loads;
@@ -38,6 +39,7 @@ pub(crate) mod system;
 pub use collocation::Discretisation;
 pub use continuation::{Branch, BranchPoint, ContinuationOptions, CriticalKind, CriticalPoint};
 pub use hydro::{CubicSpline, NonlocalHydro, NonlocalLoad, SbtDrag, ShapeView};
+pub use kr::{KrDrag, RotletTorque};
 pub use loads::{
     DeadForce, EndLoad, FieldTorque, LineOfAction, LocalLoad, LocalValue, Motion, Node, RftDrag, Scaling,
 };
@@ -90,6 +92,8 @@ pub enum NonlinearError {
     TooManyPanels { needed: usize, max: usize },
     #[error("slender-body theory on the deformed shape: {0}")]
     Sbt(#[from] crate::hydro::sbt::SbtError),
+    #[error("Keller-Rubinow slender-body theory on the deformed shape: {0}")]
+    KellerRubinow(#[from] crate::hydro::keller_rubinow::KrError),
 }
 
 #[cfg(test)]
