@@ -76,7 +76,7 @@ pub struct KrReport {
     /// Interior Gauss-Legendre panels and nodes per panel.
     pub panels: usize,
     pub order: usize,
-    /// "cap" or "spheroid".
+    /// "cap", "spheroid", or "none" (a closed loop has no ends).
     pub ends: &'static str,
     /// Length of each end cap, m (null for spheroidal ends).
     pub cap_length: Option<f64>,
@@ -90,7 +90,12 @@ impl KrReport {
         let Resolution::Panels { panels, order } = resolution else { return None };
         let h = &case.hydrodynamics;
         let ends = h.ends.unwrap_or_else(|| Ends::default_cap(case.filament.filament_radius()));
+        let closed = matches!(
+            case.filament,
+            crate::case::Filament::Ring { .. } | crate::case::Filament::Polyline { closed: true, .. }
+        );
         let (ends, cap_length) = match ends {
+            _ if closed => ("none", None),
             Ends::Cap { length } => ("cap", Some(length)),
             Ends::Spheroid => ("spheroid", None),
         };
@@ -212,8 +217,10 @@ pub struct ResistanceReport {
     /// Slender-body collocation (null for RFT).
     pub collocation: Option<String>,
     pub units: [[&'static str; 2]; 2],
-    /// The model that produced the matrix: "rft" or "sbt" (`hydrodynamics.model`).
+    /// The model that produced the matrix: "rft", "sbt" or "keller-rubinow" (`hydrodynamics.model`).
     pub model: String,
+    /// Keller-Rubinow resolution and end treatment (null unless that model was used).
+    pub keller_rubinow: Option<KrReport>,
     /// lambda reading of the RFT coefficients (used by "rft"; helices only).
     pub rft_lambda: String,
     /// The case's warnings, and a note when an entry is zero only because the model leaves it

@@ -204,6 +204,7 @@ pub fn resistance_about_with(
         collocation: r.resolution.segments().map(|_| h.collocation.describe()),
         units: [["N s/m", "N s"], ["N s", "N m s"]],
         model: model.kind().name().into(),
+        keller_rubinow: crate::report::KrReport::new(case, r.resolution),
         rft_lambda: h.rft_lambda.name().into(),
         warnings: with_case_warnings(case, more),
     };

@@ -274,7 +274,7 @@ pub struct ConvergedRow {
 pub fn table1_converged(tick: &dyn Fn()) -> anyhow::Result<Vec<ConvergedRow>> {
     let mut rows = Vec::new();
     for cap in CONVERGED_ENDS {
-        let mut ratio = |flow: &'static str, coil: &'static str| -> anyhow::Result<(f64, String)> {
+        let ratio = |flow: &'static str, coil: &'static str| -> anyhow::Result<(f64, String)> {
             let rft = table1_problem(flow, coil, RftLambda::Turn)?;
             let a = rft.helix.filament_radius();
             let ends = Some(cap.map_or(Ends::Spheroid, |c| Ends::Cap { length: c * a }));
