@@ -8,7 +8,7 @@ use flexhelix::geometry::{CurveDiscretisation, Shape};
 use flexhelix::hydro::keller_rubinow::{Ends, KrProblem};
 use flexhelix::hydro::sbt::Collocation;
 use flexhelix::numerics::vec3::{norm, sub};
-use flexhelix::rod::nonlinear::KrDrag;
+use flexhelix::rod::nonlinear::{Discretisation, KrDrag};
 use flexhelix::{Helix, LoadCase, Model, NonlinearProblem, NonlinearRod, RestShape, Rft, RftLambda};
 use std::sync::Arc;
 
@@ -41,21 +41,27 @@ fn dz(p: &NonlinearProblem) -> (f64, f64) {
 
 #[test]
 fn small_load_limit_is_the_linear_keller_rubinow_answer() {
-    for load in [LoadCase::AxialFlow { speed: 1e-6 }, LoadCase::Rotation { angular_velocity: 1.0 }] {
-        let p = problem(kr(), load);
-        let (nl, lin) = dz(&p);
-        let rel = (nl / lin - 1.0).abs();
-        // The same load scaled down 10x: the linear response scales exactly, the nonlinear one
-        // to first order in the load.
-        let p10 = problem(kr(), load.with_magnitude(0.1 * load.magnitude()));
-        let (nl10, lin10) = dz(&p10);
-        let rel10 = (nl10 / lin10 - 1.0).abs();
-        println!("{load:?}: nonlinear {nl:e}, linear KR {lin:e}, rel {rel:.2e}; at 1/10: {rel10:.2e}");
-        assert!((lin10 / lin - 0.1).abs() < 1e-9, "{lin10} vs {lin}");
-        // dz/L ~ 1e-4 here: the geometric nonlinearity is of that order, the rod's and the
-        // coupling's discretisation below it.
-        assert!(rel < 2e-3, "{load:?}: {nl} vs {lin}");
-        assert!(rel10 < 2e-3, "{load:?}: {nl10} vs {lin10}");
+    // nonlinear/linear - 1 = c lambda + floor: the geometric nonlinearity, linear in the load, and
+    // the coupling's discretisation floor (the rod's collocation mesh does not cut at the
+    // Keller-Rubinow panel breakpoints, so the force spike of the 5a caps is integrated to a
+    // fraction of a per cent). Three loads halving: the two Richardson estimates of the floor
+    // agree (the remainder is linear in the load), and the floor is small.
+    let fine = Discretisation { max_turning: 0.25, ..Default::default() };
+    for load in [LoadCase::AxialFlow { speed: 2e-7 }, LoadCase::Rotation { angular_velocity: 0.2 }] {
+        let r: Vec<f64> = [1.0, 0.5, 0.25]
+            .iter()
+            .map(|k| {
+                let mut p = problem(kr(), load.with_magnitude(k * load.magnitude()));
+                p.rod = p.rod.with_discretisation(fine).unwrap();
+                let (nl, lin) = dz(&p);
+                nl / lin - 1.0
+            })
+            .collect();
+        let floor = [2.0 * r[1] - r[0], 2.0 * r[2] - r[1]];
+        println!("{load:?}: nonlinear/linear KR - 1 = {r:?}; extrapolated to zero load {floor:?}");
+        assert!(r.iter().all(|x| x.abs() < 2e-2), "{load:?}: {r:?}");
+        assert!(floor.iter().all(|f| f.abs() < 1e-2), "{load:?}: {floor:?}");
+        assert!((floor[0] - floor[1]).abs() < 0.2 * floor[0].abs().max(1e-4), "{load:?}: {floor:?}");
     }
 }
 
