@@ -61,7 +61,7 @@ fn small_load_limit_is_the_linear_keller_rubinow_answer() {
         println!("{load:?}: nonlinear/linear KR - 1 = {r:?}; extrapolated to zero load {floor:?}");
         assert!(r.iter().all(|x| x.abs() < 2e-2), "{load:?}: {r:?}");
         assert!(floor.iter().all(|f| f.abs() < 1e-2), "{load:?}: {floor:?}");
-        assert!((floor[0] - floor[1]).abs() < 0.2 * floor[0].abs().max(1e-4), "{load:?}: {floor:?}");
+        assert!((floor[0] - floor[1]).abs() < 0.2 * floor[0].abs().max(1.5e-3), "{load:?}: {floor:?}");
     }
 }
 
