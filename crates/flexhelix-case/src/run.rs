@@ -2,7 +2,7 @@
 //! entry and the Python bindings: the same checks, the same messages.
 
 use crate::CaseError;
-use crate::build::{self, problem_error, sbt_error};
+use crate::build::{self, kr_error, problem_error, sbt_error};
 use crate::case::{Case, Filament};
 use crate::report::{ResistanceReport, SolveReport, StiffnessReport};
 use flexhelix::hydro::{Model, ModelKind};
@@ -183,7 +183,11 @@ pub fn resistance_about_with(
     let r = model.resistance_matrix(&shape, a, eta, h.rft_lambda, about).map_err(|e| {
         Error::Invalid(match e {
             flexhelix::hydro::HydroError::Sbt(e) => sbt_error(case, &e),
+<<<<<<< HEAD
             flexhelix::hydro::HydroError::Geometry(e) => build::geometry_error(&e),
+=======
+            flexhelix::hydro::HydroError::KellerRubinow(e) => kr_error(case, &e),
+>>>>>>> helper/kr2
             e => e.to_string(),
         })
     })?;
@@ -204,6 +208,7 @@ pub fn resistance_about_with(
         collocation: r.resolution.segments().map(|_| h.collocation.describe()),
         units: [["N s/m", "N s"], ["N s", "N m s"]],
         model: model.kind().name().into(),
+        keller_rubinow: crate::report::KrReport::new(case, r.resolution),
         rft_lambda: h.rft_lambda.name().into(),
         warnings: with_case_warnings(case, more),
     };
