@@ -571,11 +571,7 @@ fn rows() -> Vec<Row> {
             name: "polyline_repeated_point_rft",
             run: Resistance(POLYLINE.into()),
             files: vec![("path.csv", "x,y,z\n0,0,0\n1e-300,0,0\n1e-5,0,0\n")],
-            needles: vec![
-                "filament.points",
-                "the edge from point 1 to point 2 is",
-                "a repeated point",
-            ],
+            needles: vec!["filament.points", "the edge from point 1 to point 2 is", "a repeated point"],
         },
         Row {
             name: "polyline_self_crossing_rft",
