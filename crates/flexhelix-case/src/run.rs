@@ -183,11 +183,8 @@ pub fn resistance_about_with(
     let r = model.resistance_matrix(&shape, a, eta, h.rft_lambda, about).map_err(|e| {
         Error::Invalid(match e {
             flexhelix::hydro::HydroError::Sbt(e) => sbt_error(case, &e),
-<<<<<<< HEAD
             flexhelix::hydro::HydroError::Geometry(e) => build::geometry_error(&e),
-=======
             flexhelix::hydro::HydroError::KellerRubinow(e) => kr_error(case, &e),
->>>>>>> helper/kr2
             e => e.to_string(),
         })
     })?;
