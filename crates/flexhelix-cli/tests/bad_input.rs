@@ -764,10 +764,10 @@ fn rows() -> Vec<Row> {
         ),
         row(
             "kr_cap_length_longer_than_half",
-            Resistance(kr("cap_length = \"3 um\"")),
-            &["hydrodynamics.cap_length = 3e-6 m", "shorter than half the filament length"],
+            Resistance(kr("cap_length = \"6 um\"")),
+            &["hydrodynamics.cap_length = 6e-6 m", "shorter than half the filament length"],
         ),
-        row("kr_panels_zero", Solve(kr("panels = 0")), &["hydrodynamics.panels = 0", "at least"]),
+        row("kr_panels_zero", Solve(kr("panels = 0")), &["hydrodynamics.panels = 0", "an integer >= 1"]),
         row("kr_order_too_high", Solve(kr("order = 40")), &["hydrodynamics.order = 40", "must be in"]),
         row("kr_order_too_low", Resistance(kr("order = 1")), &["hydrodynamics.order = 1", "must be in"]),
         row(
