@@ -9,7 +9,7 @@ The Python front of the ``flexhelix`` command line, with the same answers bit fo
     print(sol.dz, sol.f)
 
 Functions: :func:`load_case`, :func:`solve` (-> :class:`Solution`), :func:`resistance`,
-:func:`resistance_matrix`, :func:`sweep`, :func:`reproduce`. Errors: :class:`FlexhelixError`
+:func:`resistance_matrix`, :func:`sweep`, :func:`reproduce`, :func:`run` (-> :class:`Trajectory`). Errors: :class:`FlexhelixError`
 and its subclasses :class:`CaseError` (a ``ValueError``), :class:`OutputError`,
 :class:`InternalError`, :class:`MissingDependencyError`. Every computation releases the GIL and
 keeps no global state, so threads may call any function at once. See docs/python.md.
@@ -17,9 +17,10 @@ keeps no global state, so threads may call any function at once. See docs/python
 
 from ._core import __version__
 from ._errors import CaseError, FlexhelixError, InternalError, MissingDependencyError, OutputError
-from ._api import load_case, reproduce, resistance, resistance_matrix, solve
+from ._api import load_case, reproduce, resistance, resistance_matrix, run, solve
 from ._solution import Solution
 from ._sweep import sweep
+from ._trajectory import Trajectory
 
 __all__ = [
     "__version__",
@@ -30,6 +31,8 @@ __all__ = [
     "resistance_matrix",
     "sweep",
     "reproduce",
+    "run",
+    "Trajectory",
     "FlexhelixError",
     "CaseError",
     "OutputError",

@@ -13,6 +13,7 @@ import numpy.typing as npt
 from . import _core
 from ._errors import CaseError
 from ._solution import Solution, _profile_frame
+from ._trajectory import Trajectory, _trajectory
 
 __all__ = ["Case", "Quantity", "load_case", "solve", "resistance", "resistance_matrix", "reproduce"]
 
@@ -134,3 +135,19 @@ def reproduce(out_dir: Union[str, "os.PathLike[str]"], *, force: bool = False, p
     with open(out / "summary.json", encoding="utf-8") as f:
         summary: Dict[str, Any] = json.load(f)
     return summary
+
+
+def run(case: Case) -> Trajectory:
+    """Simulates a case's ``[dynamics]`` table: ``flexhelix run`` without the files.
+
+    The implicit, overdamped motion of the case's geometrically exact rod (docs/dynamics.md):
+    ``axial-flow`` streams the fluid past the clamp, ``rotation`` turns the clamp about the lab
+    z axis, the other loads are applied loads. Returns a :class:`Trajectory` whose ``frame``
+    holds the rows of trajectory.csv (the same float64 values) and whose ``summary`` is
+    summary.json. The GIL is released while the rod moves.
+
+    Raises :class:`CaseError` (no ``[dynamics]`` table, a bad key: the CLI's message) or
+    :class:`InternalError`.
+    """
+    summary, rows = _core.run(_case_arg(case))
+    return _trajectory(summary, rows)

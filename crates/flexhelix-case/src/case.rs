@@ -2,6 +2,7 @@
 
 use crate::warning::CaseWarning;
 use flexhelix::LineOfAction;
+use flexhelix::dynamics::{Initial, Method, Stepping};
 use flexhelix::RftLambda;
 use flexhelix::Theory;
 use flexhelix::hydro::ModelKind;
@@ -18,9 +19,26 @@ pub struct Case {
     pub viscosity: Option<f64>,
     pub load: Load,
     pub hydrodynamics: Hydrodynamics,
+    /// The `[dynamics]` table (`flexhelix run`), if present.
+    pub dynamics: Option<Dynamics>,
     /// What reading the case noticed (bare numbers read as SI, implausible values); every
     /// report of this case repeats them in its `warnings`.
     pub warnings: Vec<CaseWarning>,
+}
+
+/// The `[dynamics]` table: how long and how finely to integrate the motion, and from where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dynamics {
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Time between outputs (s); `None` = duration / 100.
+    pub output_interval: Option<f64>,
+    /// Adaptive (`tolerance`, default 1e-6) or fixed (`time_step`) steps.
+    pub stepping: Stepping,
+    pub initial: Initial,
+    /// Tip displacement of the initial shape along lab x, relative to L.
+    pub perturbation: f64,
+    pub method: Method,
 }
 
 /// Filament centreline and cross-section radius a.
@@ -169,7 +187,7 @@ impl Load {
 
 impl Serialize for Case {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(Some(5))?;
+        let mut m = s.serialize_map(Some(5 + usize::from(self.dynamics.is_some())))?;
         m.serialize_entry("filament", &self.filament)?;
         m.serialize_entry(
             "elasticity",
@@ -186,6 +204,9 @@ impl Serialize for Case {
         hydrodynamics.ends =
             Some(hydrodynamics.ends.unwrap_or_else(|| Ends::default_cap(self.filament.filament_radius())));
         m.serialize_entry("hydrodynamics", &hydrodynamics)?;
+        if let Some(d) = &self.dynamics {
+            m.serialize_entry("dynamics", d)?;
+        }
         m.end()
     }
 }
@@ -309,6 +330,26 @@ impl Serialize for Hydrodynamics {
             ("panels", self.panels.map_or(V::Null, V::Int)),
             ("order", self.order.map_or(V::Null, V::Int)),
             ("tolerance", V::Num(self.tolerance)),
+        ])
+        .serialize(s)
+    }
+}
+
+impl Serialize for Dynamics {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (time_step, tolerance) = match self.stepping {
+            Stepping::Fixed { time_step } => (V::Num(time_step), V::Null),
+            Stepping::Adaptive { tolerance, .. } => (V::Null, V::Num(tolerance)),
+        };
+        Ordered(vec![
+            ("duration", V::Num(self.duration)),
+            // null: the default, duration / 100.
+            ("output_interval", self.output_interval.map_or(V::Null, V::Num)),
+            ("time_step", time_step),
+            ("tolerance", tolerance),
+            ("initial", V::Str(self.initial.name())),
+            ("perturbation", V::Num(self.perturbation)),
+            ("method", V::Str(self.method.name())),
         ])
         .serialize(s)
     }

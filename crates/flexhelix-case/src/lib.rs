@@ -8,6 +8,7 @@
 mod build;
 mod case;
 pub mod continuation;
+pub mod dynamics;
 mod error;
 mod parse;
 mod polyline;
@@ -20,7 +21,7 @@ mod table;
 mod warning;
 
 pub use build::{helix, load_case, model, nonlinear, problem, problem_error, sbt_error, shape};
-pub use case::{Case, Elasticity, FieldKind, Filament, HelixExtent, Hydrodynamics, Load};
+pub use case::{Case, Dynamics, Elasticity, FieldKind, Filament, HelixExtent, Hydrodynamics, Load};
 pub use error::{CaseError, Location};
 pub use parse::{MAX_PLAUSIBLE_LENGTH, MIN_PLAUSIBLE_FILAMENT_RADIUS};
 pub use parse::{parse_case, parse_case_table, parse_case_with};

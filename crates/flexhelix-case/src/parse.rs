@@ -48,15 +48,18 @@
 //!
 //! Polyline files: see [`read_polyline`].
 
-use crate::case::{Case, Elasticity, FieldKind, Filament, HelixExtent, Hydrodynamics, Load};
+use crate::case::{Case, Dynamics, Elasticity, FieldKind, Filament, HelixExtent, Hydrodynamics, Load};
 use crate::error::{CaseError, Location, at_suffix, location};
 use crate::polyline::parse_polyline_warn;
-use crate::schema::{LOAD_KINDS, SHAPES, TABLES, case_key, keys_of_table, quoted_list, short};
+use crate::schema::{
+    INITIAL_STATES, LOAD_KINDS, METHODS, SHAPES, TABLES, case_key, keys_of_table, quoted_list, short,
+};
 use crate::warning::{CaseWarning, bare_number};
 use flexhelix::hydro::ModelKind;
 use flexhelix::hydro::keller_rubinow::Ends;
 use flexhelix::hydro::sbt::Collocation;
 use flexhelix::units::{self, Dimension, UnitError, dimension_name};
+use flexhelix::dynamics::{Initial, Method, Stepping};
 use flexhelix::{LineOfAction, RftLambda, Theory};
 use serde::Deserialize;
 use std::cell::RefCell;
@@ -116,6 +119,8 @@ raw_table!(RawHydrodynamics {
     tolerance
 });
 
+raw_table!(RawDynamics { duration, output_interval, time_step, tolerance, initial, perturbation, method });
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "the tables of a case file")]
 struct RawCase {
@@ -124,6 +129,7 @@ struct RawCase {
     fluid: Option<Spanned<RawFluid>>,
     load: Option<Spanned<RawLoad>>,
     hydrodynamics: Option<Spanned<RawHydrodynamics>>,
+    dynamics: Option<Spanned<RawDynamics>>,
 }
 
 /// Every key of the document: (dotted path, key name, key span, value span, value type).
@@ -565,6 +571,7 @@ pub fn parse_case_with(
     let flu = table("fluid", raw.fluid.as_ref().map(|t| t.get_ref().entries()));
     let lod = table("load", raw.load.as_ref().map(|t| t.get_ref().entries()));
     let hyd = table("hydrodynamics", raw.hydrodynamics.as_ref().map(|t| t.get_ref().entries()));
+    let dyn_table = raw.dynamics.as_ref().map(|t| table("dynamics", Some(t.get_ref().entries())));
 
     let filament = parse_filament(&fil, base_dir, read_file)?;
 
@@ -598,6 +605,15 @@ pub fn parse_case_with(
     }
 
     let hydrodynamics = parse_hydrodynamics(&hyd)?;
+    let dynamics = dyn_table.as_ref().map(parse_dynamics).transpose()?;
+    if dynamics.is_some() && viscosity.is_none() {
+        return Err(CaseError::MissingKey {
+            key: "fluid.viscosity".into(),
+            why: "[dynamics] moves the filament through the fluid, against a drag proportional to the \
+                  viscosity; add [fluid] viscosity = \"1 mPa s\" or similar"
+                .into(),
+        });
+    }
     check_ranges(&fil, &filament);
     Ok(Case {
         filament,
@@ -605,6 +621,7 @@ pub fn parse_case_with(
         viscosity,
         load,
         hydrodynamics,
+        dynamics,
         warnings: std::mem::take(&mut *warnings.borrow_mut()),
     })
 }
@@ -912,6 +929,57 @@ fn parse_hydrodynamics(t: &Table<'_>) -> Result<Hydrodynamics, CaseError> {
         }
     }
     Ok(h)
+}
+
+/// The `[dynamics]` table: types, dimensions and signs here; the ranges that depend on the
+/// integrator (tolerance, perturbation, output_interval against duration) are the library's
+/// (`DynamicsBuilder::build`), reworded with these keys by `crate::dynamics`.
+fn parse_dynamics(t: &Table<'_>) -> Result<Dynamics, CaseError> {
+    let duration = t
+        .require("duration", "[dynamics] needs the simulated time, e.g. duration = \"1 s\"")?
+        .positive(D::TIME)?;
+    let output_interval = t.get("output_interval").map(|e| e.positive(D::TIME)).transpose()?;
+    let stepping = match (t.get("time_step"), t.get("tolerance")) {
+        (Some(a), Some(b)) => {
+            return Err(CaseError::Conflict {
+                keys: vec!["dynamics.time_step".into(), "dynamics.tolerance".into()],
+                message: format!(
+                    "`dynamics.time_step`{} and `dynamics.tolerance`{}: give one of them, fixed steps or \
+                     adaptive steps with an error tolerance, not both",
+                    at_suffix(&a.key_at),
+                    at_suffix(&b.key_at)
+                ),
+            });
+        }
+        (Some(e), None) => Stepping::Fixed { time_step: e.positive(D::TIME)? },
+        (None, Some(e)) => match e.number() {
+            Some(x) if x.is_finite() => Stepping::Adaptive { tolerance: x, initial_step: None },
+            _ => return Err(e.invalid("expected a number in (0, 1e-2]")),
+        },
+        (None, None) => Stepping::default(),
+    };
+    let initial = match t.get("initial") {
+        Some(e) => match e.choice(INITIAL_STATES)? {
+            "static" => Initial::Static,
+            _ => Initial::Rest,
+        },
+        None => Initial::Rest,
+    };
+    let method = match t.get("method") {
+        Some(e) => match e.choice(METHODS)? {
+            "backward-euler" => Method::BackwardEuler,
+            _ => Method::Bdf2,
+        },
+        None => Method::Bdf2,
+    };
+    let perturbation = match t.get("perturbation") {
+        Some(e) => match e.number() {
+            Some(x) if x.is_finite() => x,
+            _ => return Err(e.invalid("expected a number in [0, 0.1] (relative to L)")),
+        },
+        None => 0.0,
+    };
+    Ok(Dynamics { duration, output_interval, stepping, initial, perturbation, method })
 }
 
 #[cfg(test)]

@@ -58,7 +58,7 @@ impl Options {
 }
 
 /// The case's own warnings, as text, ahead of `more`.
-fn with_case_warnings(case: &Case, more: Vec<String>) -> Vec<String> {
+pub(crate) fn with_case_warnings(case: &Case, more: Vec<String>) -> Vec<String> {
     case.warnings.iter().map(ToString::to_string).chain(more).collect()
 }
 

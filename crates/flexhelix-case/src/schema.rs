@@ -69,7 +69,11 @@ pub const SHAPES: &[&str] = &["helix", "straight", "ring", "polyline"];
 /// Values of `load.kind`.
 pub const LOAD_KINDS: &[&str] = &["axial-flow", "rotation", "weight", "field", "end-force"];
 /// The tables of a case file.
-pub const TABLES: &[&str] = &["filament", "elasticity", "fluid", "load", "hydrodynamics"];
+pub const TABLES: &[&str] = &["filament", "elasticity", "fluid", "load", "hydrodynamics", "dynamics"];
+/// Values of `dynamics.initial`.
+pub const INITIAL_STATES: &[&str] = &["rest", "static"];
+/// Values of `dynamics.method`.
+pub const METHODS: &[&str] = &["bdf2", "backward-euler"];
 
 const fn key(
     key: &'static str,
@@ -293,6 +297,55 @@ pub const CASE_KEYS: &[CaseKey] = &[
         Some("1e-8"),
         "keller-rubinow: relative accuracy the automatic resolution aims at, in [1e-12, 1e-2]",
     ),
+    key(
+        "dynamics.duration",
+        V::Quantity(&[D::TIME]),
+        &[],
+        None,
+        "`flexhelix run`: simulated time from t = 0, positive; required in [dynamics]",
+    ),
+    key(
+        "dynamics.output_interval",
+        V::Quantity(&[D::TIME]),
+        &[],
+        Some("duration / 100"),
+        "time between the rows of trajectory.csv (and the VTK frames), at most `duration`",
+    ),
+    key(
+        "dynamics.time_step",
+        V::Quantity(&[D::TIME]),
+        &[],
+        Some("adaptive"),
+        "fixed steps of at most this length (made equal within each output interval); not with `tolerance`",
+    ),
+    key(
+        "dynamics.tolerance",
+        V::Number,
+        &[],
+        Some("1e-6"),
+        "adaptive steps: largest local error per step (positions relative to L, quaternion components), in (0, 1e-2]; not with `time_step`",
+    ),
+    key(
+        "dynamics.initial",
+        V::Choice(INITIAL_STATES),
+        &[],
+        Some("rest"),
+        "rest: the rest shape, the load switched on at t = 0; static: the static equilibrium under the load, which is switched off at t = 0 (relaxation)",
+    ),
+    key(
+        "dynamics.perturbation",
+        V::Number,
+        &[],
+        Some("0"),
+        "tip displacement along lab x of the initial shape, relative to L, in [0, 0.1] (a uniform transverse force sized by the linear theory), to seed instabilities",
+    ),
+    key(
+        "dynamics.method",
+        V::Choice(METHODS),
+        &[],
+        Some("bdf2"),
+        "implicit integrator: bdf2 (second order, variable step) or backward-euler (first order)",
+    ),
 ];
 
 pub(crate) fn case_key(path: &str) -> Option<&'static CaseKey> {
@@ -337,6 +390,14 @@ pub fn case_reference() -> String {
         TABLES.iter().map(|t| format!("`[{t}]`")).collect::<Vec<_>>().join(", ")
     );
     let _ = writeln!(s, "Shapes: {}. Load kinds: {}.\n", list(SHAPES), list(LOAD_KINDS));
+    let _ = writeln!(
+        s,
+        "The optional `[dynamics]` table is read by `flexhelix run` (the overdamped motion of the \
+         geometrically exact rod, docs/dynamics.md): `axial-flow` streams the fluid past the clamp, \
+         `rotation` turns the clamp (a motor) about the lab z axis at `angular_velocity`, the other \
+         loads are applied loads; `[fluid] viscosity` is then required. `flexhelix solve` ignores the \
+         table and solves the static problem.\n"
+    );
     for table in TABLES {
         let _ = writeln!(s, "## [{table}]\n");
         let _ = writeln!(s, "| key | value | applies to | default | meaning |");

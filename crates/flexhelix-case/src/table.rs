@@ -2,6 +2,7 @@
 //! the choices, defaults filled in. Parsing the table again gives the same case, bit for bit.
 
 use crate::case::{Case, FieldKind, Filament, HelixExtent, Load};
+use flexhelix::dynamics::Stepping;
 use flexhelix::hydro::keller_rubinow::Ends;
 use std::path::Path;
 use toml::{Table, Value};
@@ -144,6 +145,21 @@ pub fn case_table(case: &Case, raw: &Table, base_dir: &Path) -> Table {
     }
     t.insert("load".into(), Value::Table(load));
     t.insert("hydrodynamics".into(), Value::Table(hydro));
+    if let Some(d) = &case.dynamics {
+        let mut dynamics = Table::new();
+        dynamics.insert("duration".into(), float(d.duration));
+        if let Some(dt) = d.output_interval {
+            dynamics.insert("output_interval".into(), float(dt));
+        }
+        match d.stepping {
+            Stepping::Fixed { time_step } => dynamics.insert("time_step".into(), float(time_step)),
+            Stepping::Adaptive { tolerance, .. } => dynamics.insert("tolerance".into(), float(tolerance)),
+        };
+        dynamics.insert("initial".into(), string(d.initial.name()));
+        dynamics.insert("perturbation".into(), float(d.perturbation));
+        dynamics.insert("method".into(), string(d.method.name()));
+        t.insert("dynamics".into(), Value::Table(dynamics));
+    }
     t
 }
 

@@ -7,6 +7,7 @@ pub mod output;
 pub mod plot;
 pub mod reproduce;
 pub mod resistance;
+pub mod run;
 pub mod shipped;
 pub mod solve;
 pub mod stiffness;

@@ -45,6 +45,33 @@ enum Command {
         #[arg(long, default_value_t = 400, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
         samples: u32,
     },
+    /// Simulate the motion of the case's rod in time (its [dynamics] table): implicit, overdamped.
+    #[command(
+        after_help = "Writes DIR/trajectory.csv (t, tip_x, tip_y, tip_z, dz, tip_rotation_angle, elastic_energy, \
+dissipation_rate; SI, units in summary.json), DIR/summary.json, DIR/tip.svg/.png and, with --vtk, \
+DIR/frames/frame_NNNNN.vtp with DIR/frames.pvd for ParaView. Ctrl-C stops at the next output time and \
+leaves a valid, truncated trajectory (exit code 130).\nExamples:\n  flexhelix run cases/relaxation.toml --out relax\n  \
+flexhelix run cases/whirling.toml --out whirl --vtk --json"
+    )]
+    Run {
+        /// Case file (TOML) with a [dynamics] table; see docs/case-file.md and docs/dynamics.md.
+        case: PathBuf,
+        /// Output directory (created if missing; must be empty unless --force).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Print summary.json on stdout instead of the summary.
+        #[arg(long)]
+        json: bool,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Also write the centreline at every output time as VTK PolyData (frames/, frames.pvd).
+        #[arg(long)]
+        vtk: bool,
+        /// Write into a non-empty directory, replacing files of the same names.
+        #[arg(long)]
+        force: bool,
+    },
     /// Follow the equilibrium branch of the geometrically exact rod from zero load to --to
     /// (pseudo-arclength: passes folds; folds and bifurcations located).
     #[command(
@@ -231,6 +258,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 quiet,
                 force,
             })?;
+        }
+        Command::Run { case, out, json, quiet, vtk, force } => {
+            let interrupted =
+                flexhelix_cli::run::run(&flexhelix_cli::run::RunArgs { case, out, json, quiet, vtk, force, options })?;
+            if interrupted {
+                use std::io::Write as _;
+                let _ = std::io::stdout().flush();
+                std::process::exit(flexhelix_cli::run::INTERRUPTED_EXIT_CODE);
+            }
         }
         Command::Sweep { sweep, merge, out, shard, force, quiet } => {
             sweep::run(&sweep::SweepArgs { sweep, merge, out, shard, force, quiet, options })?;

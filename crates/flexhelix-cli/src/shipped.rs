@@ -15,10 +15,12 @@ pub const SHIPPED_CASES: &[(&str, &str)] = &[
     ("open-coil-axial-flow.toml", include_str!("../../../cases/open-coil-axial-flow.toml")),
     ("open-coil-rotation-sbt.toml", include_str!("../../../cases/open-coil-rotation-sbt.toml")),
     ("open-coil-rotation.toml", include_str!("../../../cases/open-coil-rotation.toml")),
+    ("relaxation.toml", include_str!("../../../cases/relaxation.toml")),
     ("spring-in-syrup.toml", include_str!("../../../cases/spring-in-syrup.toml")),
     ("straight-rod-sbt.toml", include_str!("../../../cases/straight-rod-sbt.toml")),
     ("twist-stiff-flagellum.toml", include_str!("../../../cases/twist-stiff-flagellum.toml")),
     ("weight.toml", include_str!("../../../cases/weight.toml")),
+    ("whirling.toml", include_str!("../../../cases/whirling.toml")),
 ];
 
 /// The first sentence of a case file's leading comment, without the `#`s: the comment lines

@@ -113,6 +113,13 @@ pub fn summary(case: &Case, r: &SolveReport) -> String {
         let _ =
             writeln!(s, "                   torque about the origin {}", vec(r.hydrodynamic_torque, "N m"));
     }
+    if case.dynamics.is_some() {
+        let _ = writeln!(
+            s,
+            "note: the case's [dynamics] table is not used by `solve` (this is the static problem); \
+             `flexhelix run` simulates the motion"
+        );
+    }
     for w in &r.warnings {
         let _ = writeln!(s, "WARNING: {w}");
     }

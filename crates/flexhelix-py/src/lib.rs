@@ -123,6 +123,39 @@ fn solve(py: Python<'_>, case: &Bound<'_, PyAny>, base_dir: Option<PathBuf>) -> 
     })
 }
 
+/// Runs a case's `[dynamics]` (`flexhelix run`): the summary.json text and the trajectory.csv
+/// rows as a new (outputs, 8) float64 array (the same f64 values the CLI writes).
+#[pyfunction]
+#[pyo3(signature = (case, base_dir=None))]
+fn run<'py>(
+    py: Python<'py>,
+    case: &Bound<'py, PyAny>,
+    base_dir: Option<PathBuf>,
+) -> PyResult<(String, Bound<'py, PyArray2<f64>>)> {
+    let input = Input::from_py(case, base_dir)?;
+    let (json, rows) = compute(py, || {
+        let c = input.parse()?;
+        let run = flexhelix_case::dynamics::run(&c, flexhelix_case::Options::default(), |_, _| {
+            std::ops::ControlFlow::Continue(())
+        })
+        .map_err(|e| errors::run(e, input.path()))?;
+        let json = serde_json::to_string(&run.report)
+            .map_err(|e| errors::internal(format!("internal error writing the summary: {e}")))?;
+        Ok((json, run.rows))
+    })?;
+    let cols = flexhelix_case::dynamics::TRAJECTORY_COLUMNS.len();
+    let flat: Vec<f64> = rows.iter().flat_map(|r| r.values()).collect();
+    let a = Array2::from_shape_vec((rows.len(), cols), flat)
+        .map_err(|e| errors::internal(format!("internal error shaping the trajectory: {e}")))?;
+    Ok((json, PyArray2::from_owned_array(py, a)))
+}
+
+/// The trajectory.csv column names.
+#[pyfunction]
+fn trajectory_columns() -> Vec<String> {
+    flexhelix_case::dynamics::TRAJECTORY_COLUMNS.iter().map(|c| c.to_string()).collect()
+}
+
 /// The case, with defaults filled in, as the JSON text of a table of SI values.
 #[pyfunction]
 fn load_case(py: Python<'_>, path: PathBuf) -> PyResult<String> {
@@ -298,5 +331,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(resistance, m)?)?;
     m.add_function(wrap_pyfunction!(resistance_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(reproduce, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(trajectory_columns, m)?)?;
     Ok(())
 }

@@ -50,6 +50,7 @@
 
 pub mod drag;
 pub mod integrator;
+mod load_case;
 pub mod output;
 pub mod problem;
 pub mod solver;

@@ -124,7 +124,7 @@ impl NonlinearProblem {
     }
 
     /// RFT coefficients of the rest shape (Eqs. 10-11; lambda = L for a straight rod).
-    fn rft(&self) -> Result<Rft, ProblemError> {
+    pub(crate) fn rft(&self) -> Result<Rft, ProblemError> {
         if let Model::RftCoefficients { zeta_perp, zeta_par } = self.model {
             return Ok(Rft::new(zeta_perp, zeta_par)?);
         }
