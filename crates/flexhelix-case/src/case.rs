@@ -2,9 +2,9 @@
 
 use crate::warning::CaseWarning;
 use flexhelix::LineOfAction;
-use flexhelix::dynamics::{Initial, Method, Stepping};
 use flexhelix::RftLambda;
 use flexhelix::Theory;
+use flexhelix::dynamics::{Initial, Method, Stepping};
 use flexhelix::hydro::ModelKind;
 use flexhelix::hydro::keller_rubinow::{DEFAULT_TOLERANCE, Ends};
 use flexhelix::hydro::sbt::Collocation;

@@ -57,7 +57,9 @@ pub fn dynamics_error(case: &Case, e: &DynamicsError) -> String {
             "dynamics.initial = \"static\": the static equilibrium under the load: {}",
             problem_error(case, &ProblemError::Nonlinear(n.clone()))
         ),
-        DynamicsError::Rod(n) => format!("[dynamics] {}", problem_error(case, &ProblemError::Nonlinear(n.clone()))),
+        DynamicsError::Rod(n) => {
+            format!("[dynamics] {}", problem_error(case, &ProblemError::Nonlinear(n.clone())))
+        }
         e => format!("[dynamics] {e}"),
     }
 }
@@ -261,7 +263,10 @@ pub fn run(
         final_state,
         warnings,
         units: BTreeMap::from([
-            ("t, duration, output_interval, time_step, smallest_step, largest_step, explicit_limit, bending_time, wall_time", "s"),
+            (
+                "t, duration, output_interval, time_step, smallest_step, largest_step, explicit_limit, bending_time, wall_time",
+                "s",
+            ),
             ("tip_x, tip_y, tip_z, dz, length, tip.position, tip.displacement", "m"),
             ("tip_rotation_angle, tip.rotation_angle", "rad"),
             ("elastic_energy", "J"),

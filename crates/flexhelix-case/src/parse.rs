@@ -55,11 +55,11 @@ use crate::schema::{
     INITIAL_STATES, LOAD_KINDS, METHODS, SHAPES, TABLES, case_key, keys_of_table, quoted_list, short,
 };
 use crate::warning::{CaseWarning, bare_number};
+use flexhelix::dynamics::{Initial, Method, Stepping};
 use flexhelix::hydro::ModelKind;
 use flexhelix::hydro::keller_rubinow::Ends;
 use flexhelix::hydro::sbt::Collocation;
 use flexhelix::units::{self, Dimension, UnitError, dimension_name};
-use flexhelix::dynamics::{Initial, Method, Stepping};
 use flexhelix::{LineOfAction, RftLambda, Theory};
 use serde::Deserialize;
 use std::cell::RefCell;

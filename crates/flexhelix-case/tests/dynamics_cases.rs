@@ -83,7 +83,10 @@ fn hydrodynamic_loads_become_the_drive() {
         .replace("force_per_length = \"3.2e-3 pN/um\"\ndirection = [1, 0, 0]\n", "");
     let c = parse_case(&format!("{flow}\n[dynamics]\nduration = \"1 s\"\n"), Path::new(".")).unwrap();
     assert_eq!(dynamics::problem(&c).unwrap().drive(), Drive::Flow { velocity: [0.0, 0.0, 20e-6] });
-    let motor = flow.replace("kind = \"axial-flow\"\nspeed = \"20 um/s\"", "kind = \"rotation\"\nangular_velocity = \"1 Hz\"");
+    let motor = flow.replace(
+        "kind = \"axial-flow\"\nspeed = \"20 um/s\"",
+        "kind = \"rotation\"\nangular_velocity = \"1 Hz\"",
+    );
     let c = parse_case(&format!("{motor}\n[dynamics]\nduration = \"1 s\"\n"), Path::new(".")).unwrap();
     match dynamics::problem(&c).unwrap().drive() {
         Drive::Motor { angular_velocity } => {
@@ -107,12 +110,18 @@ fn duration_errors() {
 
 #[test]
 fn output_interval_errors() {
-    assert_names(&error("duration = \"1 s\"\noutput_interval = \"0 s\""), &["dynamics.output_interval", "positive"]);
+    assert_names(
+        &error("duration = \"1 s\"\noutput_interval = \"0 s\""),
+        &["dynamics.output_interval", "positive"],
+    );
     assert_names(
         &error("duration = \"1 s\"\noutput_interval = \"2 s\""),
         &["dynamics.output_interval = 2 s", "at most the duration"],
     );
-    assert_names(&error("duration = \"1 s\"\noutput_interval = \"1 um\""), &["dynamics.output_interval", "time"]);
+    assert_names(
+        &error("duration = \"1 s\"\noutput_interval = \"1 um\""),
+        &["dynamics.output_interval", "time"],
+    );
 }
 
 #[test]
@@ -130,16 +139,34 @@ fn time_step_and_tolerance_errors() {
 
 #[test]
 fn initial_perturbation_and_method_errors() {
-    assert_names(&error("duration = \"1 s\"\ninitial = \"moving\""), &["dynamics.initial", "\"rest\", \"static\""]);
-    assert_names(&error("duration = \"1 s\"\nperturbation = \"big\""), &["dynamics.perturbation", "[0, 0.1]"]);
-    assert_names(&error("duration = \"1 s\"\nperturbation = 0.5"), &["dynamics.perturbation = 0.5", "[0, 0.1]"]);
-    assert_names(&error("duration = \"1 s\"\nperturbation = -0.01"), &["dynamics.perturbation = -0.01", "[0, 0.1]"]);
-    assert_names(&error("duration = \"1 s\"\nmethod = \"rk4\""), &["dynamics.method", "\"bdf2\", \"backward-euler\""]);
+    assert_names(
+        &error("duration = \"1 s\"\ninitial = \"moving\""),
+        &["dynamics.initial", "\"rest\", \"static\""],
+    );
+    assert_names(
+        &error("duration = \"1 s\"\nperturbation = \"big\""),
+        &["dynamics.perturbation", "[0, 0.1]"],
+    );
+    assert_names(
+        &error("duration = \"1 s\"\nperturbation = 0.5"),
+        &["dynamics.perturbation = 0.5", "[0, 0.1]"],
+    );
+    assert_names(
+        &error("duration = \"1 s\"\nperturbation = -0.01"),
+        &["dynamics.perturbation = -0.01", "[0, 0.1]"],
+    );
+    assert_names(
+        &error("duration = \"1 s\"\nmethod = \"rk4\""),
+        &["dynamics.method", "\"bdf2\", \"backward-euler\""],
+    );
 }
 
 #[test]
 fn unknown_keys_and_missing_viscosity() {
-    assert_names(&error("duration = \"1 s\"\ndt = \"1 ms\""), &["dynamics.dt", "output_interval", "time_step"]);
+    assert_names(
+        &error("duration = \"1 s\"\ndt = \"1 ms\""),
+        &["dynamics.dt", "output_interval", "time_step"],
+    );
     let no_fluid = with("duration = \"1 s\"").replace("[fluid]\nviscosity = \"1 mPa s\"\n", "");
     let e = parse_case(&no_fluid, Path::new(".")).unwrap_err().to_string();
     assert_names(&e, &["fluid.viscosity", "[dynamics]"]);
@@ -147,7 +174,8 @@ fn unknown_keys_and_missing_viscosity() {
 
 #[test]
 fn keller_rubinow_is_refused_for_the_motion() {
-    let text = with("duration = \"1 s\"").replace("[dynamics]", "[hydrodynamics]\nmodel = \"keller-rubinow\"\n\n[dynamics]");
+    let text = with("duration = \"1 s\"")
+        .replace("[dynamics]", "[hydrodynamics]\nmodel = \"keller-rubinow\"\n\n[dynamics]");
     let c = parse_case(&text, Path::new(".")).unwrap();
     assert_names(&dynamics::problem(&c).unwrap_err().to_string(), &["keller-rubinow"]);
 }

@@ -260,8 +260,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             })?;
         }
         Command::Run { case, out, json, quiet, vtk, force } => {
-            let interrupted =
-                flexhelix_cli::run::run(&flexhelix_cli::run::RunArgs { case, out, json, quiet, vtk, force, options })?;
+            let interrupted = flexhelix_cli::run::run(&flexhelix_cli::run::RunArgs {
+                case,
+                out,
+                json,
+                quiet,
+                vtk,
+                force,
+                options,
+            })?;
             if interrupted {
                 use std::io::Write as _;
                 let _ = std::io::stdout().flush();

@@ -123,7 +123,11 @@ pub fn vtp(s: &Snapshot, length: f64) -> String {
     let n = s.centreline.len();
     let mut out = String::new();
     let _ = writeln!(out, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(out, "<!-- flexhelix run: centreline at t = {:e} s; coordinates and arc length in m -->", s.t);
+    let _ = writeln!(
+        out,
+        "<!-- flexhelix run: centreline at t = {:e} s; coordinates and arc length in m -->",
+        s.t
+    );
     let _ = writeln!(out, "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">");
     let _ = writeln!(out, "  <PolyData>");
     let _ = writeln!(out, "    <FieldData>");
@@ -155,7 +159,8 @@ pub fn vtp(s: &Snapshot, length: f64) -> String {
         "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">{}</DataArray>",
         conn.join(" ")
     );
-    let _ = writeln!(out, "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">{n}</DataArray>");
+    let _ =
+        writeln!(out, "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">{n}</DataArray>");
     let _ = writeln!(out, "      </Lines>");
     let _ = writeln!(out, "    </Piece>");
     let _ = writeln!(out, "  </PolyData>");

@@ -70,7 +70,15 @@ fn numbers(s: &str) -> Vec<f64> {
 #[test]
 fn relaxation_writes_every_file_and_decays_at_the_slowest_beam_mode() {
     let out = scratch("relax");
-    let o = flexhelix(&["run", "cases/relaxation.toml", "--out", out.to_str().unwrap(), "--vtk", "--json", "--quiet"]);
+    let o = flexhelix(&[
+        "run",
+        "cases/relaxation.toml",
+        "--out",
+        out.to_str().unwrap(),
+        "--vtk",
+        "--json",
+        "--quiet",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in ["trajectory.csv", "summary.json", "tip.svg", "tip.png", "frames.pvd"] {
         assert!(out.join(f).is_file(), "{f} missing");
@@ -117,18 +125,16 @@ fn relaxation_writes_every_file_and_decays_at_the_slowest_beam_mode() {
 
     // VTK: one frame per row, the pvd times equal the CSV's, each frame a polyline of its points.
     let pvd = std::fs::read_to_string(out.join("frames.pvd")).unwrap();
-    let times: Vec<f64> = pvd
-        .split("timestep=\"")
-        .skip(1)
-        .map(|x| x.split('"').next().unwrap().parse().unwrap())
-        .collect();
+    let times: Vec<f64> =
+        pvd.split("timestep=\"").skip(1).map(|x| x.split('"').next().unwrap().parse().unwrap()).collect();
     assert_eq!(times, rows.iter().map(|r| r[0]).collect::<Vec<_>>());
     let length = s["length"].as_f64().unwrap();
     for (i, row) in rows.iter().enumerate() {
         let file = pvd.split("file=\"").nth(i + 1).unwrap().split('"').next().unwrap();
         assert_eq!(file, format!("frames/frame_{i:05}.vtp"));
         let vtp = std::fs::read_to_string(out.join(file)).unwrap();
-        let n: usize = vtp.split("NumberOfPoints=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
+        let n: usize =
+            vtp.split("NumberOfPoints=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
         let points = numbers(data_array(&vtp, "<Points>"));
         assert_eq!(points.len(), 3 * n);
         let arc = numbers(data_array(&vtp, "Name=\"arc_length\""));
@@ -189,7 +195,11 @@ tolerance = 1e-4
     let st: serde_json::Value = serde_json::from_slice(&st.stdout).unwrap();
     let dz = st["extension"]["dz"].as_f64().unwrap();
     let l = summary(&out)["length"].as_f64().unwrap();
-    println!("dz run {dz_run:e}, solve {dz:e}, relative {:.2e}, dz/L {:.2e}", (dz_run / dz - 1.0).abs(), dz / l);
+    println!(
+        "dz run {dz_run:e}, solve {dz:e}, relative {:.2e}, dz/L {:.2e}",
+        (dz_run / dz - 1.0).abs(),
+        dz / l
+    );
     assert!(dz.abs() > 1e-2 * l, "too small a deformation to test");
     assert!((dz_run - dz).abs() < 1e-6 * dz.abs(), "{dz_run:e} vs {dz:e}");
     let _ = std::fs::remove_dir_all(&dir);
