@@ -47,18 +47,24 @@ fn benches(c: &mut Criterion) {
     let opts = ContinuationOptions { steps: 100, max_step_growth: 1.0, ..Default::default() };
     let br = rod.continuation(&rest, &loads, speed, opts).unwrap();
     eprintln!("continuation: {} points, {} Newton iterations", br.points.len(), br.newton_iterations);
-    c.bench_function("nonlinear/close_coil_rft_axial_flow_continuation_100", |b| {
+    let mut g = c.benchmark_group("nonlinear_continuation");
+    g.sample_size(10);
+    g.bench_function("close_coil_rft_axial_flow_continuation_100", |b| {
         b.iter(|| black_box(rod.continuation(&rest, black_box(&loads), speed, opts).unwrap().points.len()))
     });
+    g.finish();
     // N = 300 segments (h = 14.6 a): the automatic N = 1094 takes minutes per solve (docs/nonlinear.md).
-    let sbt = Arc::new(SbtDrag::new(&rest, ETA, Some(300), Collocation::Point, rft).unwrap());
-    let sbt_loads = LoadSet::new()
-        .with_nonlocal(NonlocalLoad { hydro: sbt, motion: Motion::Flow { velocity: [0.0, 0.0, 1.0] } });
-    let sol = rod.solve(&rest, &sbt_loads, speed).unwrap();
-    eprintln!("close coil SBT: dz/L = {:.4}, {:?}", sol.dz() / h.length(), sol.stats());
+    // Everything SBT runs inside the closure, so that a filter leaving it out skips it.
     let mut g = c.benchmark_group("nonlinear_sbt");
     g.sample_size(10).measurement_time(Duration::from_secs(20));
     g.bench_function("close_coil_sbt_axial_flow_solve", |b| {
+        // The fitted stand-in for the Jacobian: with the slender-body RFT values Newton diverges
+        // on this close coil (the local drag overstates the shape sensitivity).
+        let motion = Motion::Flow { velocity: [0.0, 0.0, 1.0] };
+        let fitted = SbtDrag::fitted_surrogate(&rest, ETA, 300, motion).unwrap();
+        let sbt = Arc::new(SbtDrag::new(&rest, ETA, Some(300), Collocation::Point, fitted).unwrap());
+        let sbt_loads = LoadSet::new()
+            .with_nonlocal(NonlocalLoad { hydro: sbt, motion: Motion::Flow { velocity: [0.0, 0.0, 1.0] } });
         b.iter(|| black_box(rod.solve(&rest, black_box(&sbt_loads), speed).unwrap().dz()))
     });
     g.finish();

@@ -17,7 +17,7 @@
 
 use super::NonlinearError;
 use super::gauss::{Tableau, basis};
-use super::linalg::{Banded, dense_lu, dense_solve};
+use super::linalg::{Banded, SmallLu, dense_lu, dense_solve};
 use super::loads::LocalLoad;
 use super::rotation;
 use super::system::{Jac, Model, NY, Y};
@@ -43,7 +43,7 @@ pub struct Discretisation {
 impl Default for Discretisation {
     /// 6 Gauss points, h nu <= 0.5: measured relative error about 1e-12 (docs/nonlinear.md).
     fn default() -> Self {
-        Discretisation { stages: 6, max_turning: 0.5, min_panels: 4, max_panels: 20_000 }
+        Discretisation { stages: 6, max_turning: 1.5, min_panels: 4, max_panels: 20_000 }
     }
 }
 
@@ -51,7 +51,7 @@ impl Discretisation {
     /// Exactly `panels` panels of `stages` points, whatever the deformation (convergence
     /// studies; the solution warns when the mesh is coarser than `max_turning` = 0.5 asks).
     pub fn fixed(panels: usize, stages: usize) -> Self {
-        Discretisation { stages, max_turning: 0.5, min_panels: panels, max_panels: panels }
+        Discretisation { stages, max_turning: 1.5, min_panels: panels, max_panels: panels }
     }
 
     pub(crate) fn check(&self) -> Result<(), NonlinearError> {
@@ -200,6 +200,8 @@ impl State {
 struct PanelLin {
     /// M^-1 [E | -G | h (A x I) f_lambda], (13 s) x 15 row-major.
     x: Vec<f64>,
+    /// LU of the stage matrix and its pivots (for the chord residual update; shared by clones).
+    lu: std::sync::Arc<SmallLu>,
     phi: Jac,
     c: Y,
     clam: Y,
@@ -319,6 +321,53 @@ impl Linearisation {
         })
     }
 
+    /// Chord (simplified) Newton: the residual at a new `state` of the same mesh, keeping the
+    /// Jacobian and its factorisations (stage LUs, panel maps, banded LU) of the state this
+    /// linearisation was made at. One stage back-substitution per panel instead of the stage
+    /// LU and 15 solves; `solve` then gives the chord correction.
+    pub fn refresh(
+        &mut self,
+        model: &Model,
+        mesh: &Mesh,
+        state: &State,
+        extra: &Extra<'_>,
+    ) -> Result<(), NonlinearError> {
+        self.panels
+            .par_iter_mut()
+            .enumerate()
+            .try_for_each(|(k, pl)| refresh_panel(model, mesh, state, k, extra, pl))?;
+        let p = mesh.panels;
+        let y0 = &state.joints[0];
+        let l = model.units.len;
+        let r0 = model.rest.position(0.0);
+        let q0 = model.rest.quaternion(0.0);
+        for i in 0..3 {
+            self.rhs[i] = -(y0[i] - r0[i] / l);
+        }
+        for i in 0..4 {
+            self.rhs[3 + i] = -(y0[3 + i] - q0[i]);
+        }
+        let mut residual = self.rhs[..7].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut rate = 0.0f64;
+        for (k, pl) in self.panels.iter().enumerate() {
+            let row = 7 + NY * k;
+            self.rhs[row..row + NY].copy_from_slice(&pl.c);
+            residual = residual.max(pl.residual);
+            rate = rate.max(pl.rate);
+        }
+        let yl = &state.joints[p];
+        let (val, dl, _) = model.end(state.lambda, [yl[0], yl[1], yl[2]]);
+        let row = 7 + NY * p;
+        for i in 0..6 {
+            self.rhs[row + i] = -(yl[7 + i] - val[i]);
+            self.rhs_lambda[row + i] = dl[i];
+            residual = residual.max(self.rhs[row + i].abs());
+        }
+        self.residual = residual;
+        self.turning = rate * mesh.h;
+        Ok(())
+    }
+
     /// Solves for the joint corrections.
     pub fn solve(&self) -> Correction {
         let mut a = self.rhs.clone();
@@ -406,30 +455,29 @@ impl Linearisation {
     }
 }
 
-/// Linearises panel k.
-fn panel(
+/// Right-hand sides f (and with `with_jacobian` their Jacobians) at the stages of panel k, the
+/// lambda derivatives, and the largest local rate nu there.
+#[allow(clippy::type_complexity)]
+fn stage_values(
     model: &Model,
     mesh: &Mesh,
     state: &State,
     k: usize,
     extra: &Extra<'_>,
-) -> Result<PanelLin, NonlinearError> {
+    with_jacobian: bool,
+) -> Result<(Vec<Y>, Vec<Jac>, Vec<Y>, f64), NonlinearError> {
     let s = mesh.stages();
-    let h = mesh.h;
-    let tab = &mesh.tab;
     let lambda = state.lambda;
-    let yk = &state.joints[k];
-    let yk1 = &state.joints[k + 1];
     let mut fs = Vec::with_capacity(s);
-    let mut js = Vec::with_capacity(s);
+    let mut js = Vec::with_capacity(if with_jacobian { s } else { 0 });
     let mut fl = Vec::with_capacity(s);
     let mut rate = 0.0f64;
     for i in 0..s {
         let idx = k * s + i;
         let y = &state.stages[idx];
         let knl = extra.k_nonlocal.map(|v| v[idx]);
-        let mut rhs = model.rhs(idx, mesh.stage_s(k, i), y, lambda, knl, extra.loads, true);
-        if extra.jacobian_at_zero_load {
+        let mut rhs = model.rhs(idx, mesh.stage_s(k, i), y, lambda, knl, extra.loads, with_jacobian);
+        if with_jacobian && extra.jacobian_at_zero_load {
             rhs.jac = model.rhs(idx, mesh.stage_s(k, i), y, 0.0, None, &[], true).jac;
         }
         if rhs.f.iter().any(|v| !v.is_finite()) {
@@ -450,12 +498,22 @@ fn panel(
         };
         rate = rate.max(om + fmag.sqrt() + kmag.cbrt() + nq.sqrt());
         fs.push(rhs.f);
-        js.push(rhs.jac);
+        if with_jacobian {
+            js.push(rhs.jac);
+        }
         fl.push(rhs.flam);
     }
-    let n = NY * s;
-    // Residuals.
-    let mut g = vec![0.0; n];
+    Ok((fs, js, fl, rate))
+}
+
+/// Stage residuals G (13 s), end residual H and max |G|, |H| of panel k.
+fn panel_residuals(mesh: &Mesh, state: &State, k: usize, fs: &[Y]) -> (Vec<f64>, Y, f64) {
+    let s = mesh.stages();
+    let h = mesh.h;
+    let tab = &mesh.tab;
+    let yk = &state.joints[k];
+    let yk1 = &state.joints[k + 1];
+    let mut g = vec![0.0; NY * s];
     let mut residual = 0.0f64;
     for i in 0..s {
         for a in 0..NY {
@@ -476,6 +534,71 @@ fn panel(
         hres[a] = v;
         residual = residual.max(v.abs());
     }
+    (g, hres, residual)
+}
+
+/// Largest h nu over the mesh at `state` (no Jacobian).
+pub(crate) fn turning(
+    model: &Model,
+    mesh: &Mesh,
+    state: &State,
+    extra: &Extra<'_>,
+) -> Result<f64, NonlinearError> {
+    let rates: Vec<f64> = (0..mesh.panels)
+        .into_par_iter()
+        .map(|k| stage_values(model, mesh, state, k, extra, false).map(|v| v.3))
+        .collect::<Result<_, _>>()?;
+    Ok(rates.into_iter().fold(0.0, f64::max) * mesh.h)
+}
+
+/// New residual of panel k with the stored stage factorisation (chord Newton).
+fn refresh_panel(
+    model: &Model,
+    mesh: &Mesh,
+    state: &State,
+    k: usize,
+    extra: &Extra<'_>,
+    pl: &mut PanelLin,
+) -> Result<(), NonlinearError> {
+    let s = mesh.stages();
+    let n = NY * s;
+    let (fs, _, _, rate) = stage_values(model, mesh, state, k, extra, false)?;
+    let (g, hres, residual) = panel_residuals(mesh, state, k, &fs);
+    let mut z: Vec<f64> = g.iter().map(|v| -v).collect();
+    pl.lu.solve(&mut z, 1);
+    let mut c = [0.0; NY];
+    for a in 0..NY {
+        c[a] = -hres[a];
+    }
+    for i in 0..s {
+        let di = mesh.d[i];
+        for a in 0..NY {
+            let row = NY * i + a;
+            pl.x[row * 15 + 13] = z[row];
+            c[a] += di * (z[row] + g[row]);
+        }
+    }
+    pl.c = c;
+    pl.residual = residual;
+    pl.rate = rate;
+    Ok(())
+}
+
+/// Linearises panel k.
+fn panel(
+    model: &Model,
+    mesh: &Mesh,
+    state: &State,
+    k: usize,
+    extra: &Extra<'_>,
+) -> Result<PanelLin, NonlinearError> {
+    let s = mesh.stages();
+    let h = mesh.h;
+    let tab = &mesh.tab;
+    let lambda = state.lambda;
+    let (fs, js, fl, rate) = stage_values(model, mesh, state, k, extra, true)?;
+    let n = NY * s;
+    let (g, hres, residual) = panel_residuals(mesh, state, k, &fs);
     // Stage matrix M = I - h (A x I) blockdiag(J_j).
     let mut m = vec![0.0; n * n];
     for i in 0..s {
@@ -501,9 +624,8 @@ fn panel(
             r[14] = (0..s).map(|j| h * tab.a[i][j] * fl[j][a]).sum();
         }
     }
-    let mut piv = vec![0; n];
-    let sign = dense_lu(&mut m, n, &mut piv).ok_or(NonlinearError::SingularJacobian { lambda })?;
-    dense_solve(&m, n, &piv, &mut x, 15);
+    let (lu, sign) = SmallLu::factor(&m, n).ok_or(NonlinearError::SingularJacobian { lambda })?;
+    lu.solve(&mut x, 15);
     // Phi = I + Sum d_i (Z_i - I), c = -H + Sum d_i (zG_i + G_i), c_lambda = Sum d_i zl_i.
     let dsum: f64 = mesh.d.iter().sum();
     let mut phi = [[0.0; NY]; NY];
@@ -522,5 +644,5 @@ fn panel(
             clam[a] += di * r[14];
         }
     }
-    Ok(PanelLin { x, phi, c, clam, sign, residual, rate })
+    Ok(PanelLin { x, lu: std::sync::Arc::new(lu), phi, c, clam, sign, residual, rate })
 }

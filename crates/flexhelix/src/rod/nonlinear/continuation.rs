@@ -155,7 +155,10 @@ impl Run<'_> {
             wx: self.wx,
             wl: self.wl,
         };
-        match self.rod.newton(self.setup, self.mesh, &mut trial, Some(&arc), &[]) {
+        // Chord iterations with the base point's factorisations, then one Newton step with a
+        // fresh Jacobian at the converged point (its tangent and shooting matrix are needed).
+        let jacobian = Some(base_lin.clone());
+        match self.rod.newton_with(self.setup, self.mesh, &mut trial, Some(&arc), &[], jacobian, true) {
             Ok(c) => {
                 self.iterations += c.iterations;
                 Some((trial, c))
@@ -249,6 +252,7 @@ impl NonlinearRod {
                 continue;
             };
             let its = conv.iterations;
+            let factorisations = conv.factorisations;
             let next = run.point(state, &conv.lin, &cur)?;
             max_turning = max_turning.max(conv.lin.turning);
             let increasing = cur.tl * dir > 0.0;
@@ -299,7 +303,8 @@ impl NonlinearRod {
                     }
                 }
                 end.lambda = to;
-                match self.newton(&setup, &mesh, &mut end, None, &[]) {
+                let jacobian = Some(conv.lin.clone());
+                match self.newton_with(&setup, &mesh, &mut end, None, &[], jacobian, true) {
                     Ok(c) => {
                         run.iterations += c.iterations;
                         points.push(self.branch_point(
@@ -350,9 +355,10 @@ impl NonlinearRod {
             if back {
                 break;
             }
-            ds = if its <= 3 {
+            // Easy: the chord iterations converged (the one factorisation is the final step's).
+            ds = if its <= 3 || (factorisations <= 1 && its <= 6) {
                 (ds * 1.6).min(ds_max)
-            } else if its >= 7 {
+            } else if factorisations >= 3 || its >= 10 {
                 ds * 0.6
             } else {
                 ds

@@ -87,6 +87,76 @@ pub(crate) fn dense_solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], m:
     }
 }
 
+/// LU with partial pivoting of a small dense matrix by faer (blocked, SIMD kernels chosen at
+/// run time): the stage matrices of the collocation. Same results as [`dense_lu`] and
+/// [`dense_solve`] to rounding (tested).
+#[derive(Debug, Clone)]
+pub(crate) struct SmallLu {
+    lu: faer::Mat<f64>,
+    fwd: Vec<usize>,
+    inv: Vec<usize>,
+}
+
+impl SmallLu {
+    /// Factors the n x n row-major `a`; with the sign of det(A), or None when a pivot is zero
+    /// or not finite.
+    pub fn factor(a: &[f64], n: usize) -> Option<(Self, f64)> {
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::lu::partial_pivoting::factor;
+        let mut lu = faer::Mat::<f64>::from_fn(n, n, |i, j| a[i * n + j]);
+        let mut fwd = vec![0usize; n];
+        let mut inv = vec![0usize; n];
+        let par = faer::Par::Seq;
+        let mut buf =
+            MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()));
+        let (info, _) = factor::lu_in_place(
+            lu.as_mut(),
+            &mut fwd,
+            &mut inv,
+            par,
+            MemStack::new(&mut buf),
+            Default::default(),
+        );
+        let mut sign = if info.transposition_count % 2 == 0 { 1.0 } else { -1.0 };
+        for i in 0..n {
+            let d = lu[(i, i)];
+            if !(d.is_finite() && d != 0.0) {
+                return None;
+            }
+            if d < 0.0 {
+                sign = -sign;
+            }
+        }
+        Some((SmallLu { lu, fwd, inv }, sign))
+    }
+
+    /// Solves A X = B in place; B is n x m row-major.
+    pub fn solve(&self, b: &mut [f64], m: usize) {
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::lu::partial_pivoting::solve;
+        let n = self.lu.nrows();
+        let mut rhs = faer::Mat::<f64>::from_fn(n, m, |i, j| b[i * m + j]);
+        let perm = faer::perm::PermRef::new_checked(&self.fwd, &self.inv, n);
+        let par = faer::Par::Seq;
+        let mut buf = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, m, par));
+        let lu = self.lu.as_ref();
+        solve::solve_in_place_with_conj(
+            lu,
+            lu,
+            perm,
+            faer::Conj::No,
+            rhs.as_mut(),
+            par,
+            MemStack::new(&mut buf),
+        );
+        for i in 0..n {
+            for j in 0..m {
+                b[i * m + j] = rhs[(i, j)];
+            }
+        }
+    }
+}
+
 /// A banded matrix with kl sub- and ku super-diagonals in LAPACK band storage with room for
 /// the fill of partial pivoting: entry (i, j) at column j, row kl + ku + i - j.
 #[derive(Debug, Clone)]
@@ -259,6 +329,27 @@ mod tests {
         let mut m = vec![0.0, 1.0, 1.0, 0.0];
         assert_eq!(dense_lu(&mut m, 2, &mut [0; 2]), Some(-1.0));
         assert!(sign.abs() == 1.0);
+    }
+
+    #[test]
+    fn small_lu_matches_dense_lu() {
+        let mut seed = 11;
+        let n = 26;
+        let a: Vec<f64> = (0..n * n).map(|_| lcg(&mut seed)).collect();
+        let b: Vec<f64> = (0..n * 3).map(|_| lcg(&mut seed)).collect();
+        let mut lu = a.clone();
+        let mut piv = vec![0; n];
+        let sign = dense_lu(&mut lu, n, &mut piv).unwrap();
+        let mut x = b.clone();
+        dense_solve(&lu, n, &piv, &mut x, 3);
+        let (f, fsign) = SmallLu::factor(&a, n).unwrap();
+        let mut y = b.clone();
+        f.solve(&mut y, 3);
+        assert_eq!(sign, fsign);
+        for i in 0..3 * n {
+            assert!((x[i] - y[i]).abs() < 1e-10 * (1.0 + x[i].abs()), "{i}: {} vs {}", x[i], y[i]);
+        }
+        assert!(SmallLu::factor(&[1.0, 2.0, 2.0, 4.0], 2).is_none());
     }
 
     #[test]

@@ -66,7 +66,12 @@ pub(crate) struct Converged {
     pub lin: Linearisation,
     pub iterations: usize,
     pub k_nonlocal: Option<Vec<Vec3>>,
+    /// Jacobian factorisations made (1 per iteration for full Newton).
+    pub factorisations: usize,
 }
+
+/// Largest contraction per chord iteration before the Jacobian is refactored.
+const CHORD_THETA: f64 = 0.2;
 
 /// The pseudo-arclength condition <t_x, x - x0> wx + t_l (lambda - lambda0) wl = ds.
 pub(crate) struct Arclength<'a> {
@@ -186,7 +191,8 @@ impl NonlinearRod {
         Ok(Mesh::new(self.panels_for(length, rate)?, length, self.discretisation.stages))
     }
 
-    /// Newton at fixed lambda (arc = None) or on the pseudo-arclength condition.
+    /// Newton at fixed lambda (arc = None) or on the pseudo-arclength condition, from a fresh
+    /// Jacobian; the returned linearisation is the one at the last iterate (as full Newton).
     pub(crate) fn newton(
         &self,
         setup: &Setup,
@@ -195,10 +201,37 @@ impl NonlinearRod {
         arc: Option<&Arclength<'_>>,
         extra_loads: &[&dyn LocalLoad],
     ) -> Result<Converged, NewtonFailure> {
+        self.newton_with(setup, mesh, state, arc, extra_loads, None, true)
+    }
+
+    /// Newton with Jacobian reuse (chord iterations): starts from `jacobian` (a linearisation
+    /// on the same mesh, e.g. at the previous continuation point) or a fresh one, keeps the
+    /// factorisations while the corrections contract by at least `CHORD_THETA` per iteration
+    /// and refactors at the current iterate otherwise. Converged when the correction, or the
+    /// estimated remaining error theta / (1 - theta) |correction| (theta the observed
+    /// contraction), is below the tolerance. With `exact` the returned linearisation is made
+    /// at the last iterate (one more Newton step if the converging step was a chord step), so
+    /// its tangent and shooting matrix are those of the solution.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn newton_with(
+        &self,
+        setup: &Setup,
+        mesh: &Mesh,
+        state: &mut State,
+        arc: Option<&Arclength<'_>>,
+        extra_loads: &[&dyn LocalLoad],
+        jacobian: Option<Linearisation>,
+        exact: bool,
+    ) -> Result<Converged, NewtonFailure> {
         let nonlocal = setup.loads.nonlocal.as_ref();
         let max_it = if nonlocal.is_some() { 3 * self.max_iterations } else { self.max_iterations };
         let mut best = f64::INFINITY;
         let fail = |residual, iterations, error| Err(NewtonFailure { residual, iterations, error });
+        let mut lin = jacobian;
+        let mut refactor = lin.is_none();
+        let mut prev_rho: Option<f64> = None;
+        let mut factorisations = 0;
+        let mut finishing = false;
         for it in 0..max_it {
             let knl = match nonlocal {
                 Some(nl) => match hydro::evaluate(nl, &setup.model, mesh, state) {
@@ -209,16 +242,26 @@ impl NonlinearRod {
             };
             let extra =
                 Extra { k_nonlocal: knl.as_deref(), loads: extra_loads, jacobian_at_zero_load: false };
-            let lin = match Linearisation::new(&setup.model, mesh, state, &extra) {
-                Ok(l) => l,
-                Err(e) => return fail(f64::NAN, it, Some(e)),
+            let fresh = refactor || lin.is_none();
+            let l = match (fresh, lin.as_mut()) {
+                (false, Some(l)) => match l.refresh(&setup.model, mesh, state, &extra) {
+                    Ok(()) => l,
+                    Err(e) => return fail(f64::NAN, it, Some(e)),
+                },
+                _ => match Linearisation::new(&setup.model, mesh, state, &extra) {
+                    Ok(l) => {
+                        factorisations += 1;
+                        lin.insert(l)
+                    }
+                    Err(e) => return fail(f64::NAN, it, Some(e)),
+                },
             };
-            let res = lin.residual;
+            let res = l.residual;
             if !res.is_finite() || (it > 3 && res > 1e8 * best) {
                 return fail(res, it, None);
             }
             best = best.min(res);
-            let corr = lin.solve();
+            let corr = l.solve();
             let dl = match arc {
                 None => 0.0,
                 Some(a) => arclength_dlambda(a, state, &corr),
@@ -227,14 +270,30 @@ impl NonlinearRod {
             if !(step.iter().all(|v| v.is_finite()) && dl.is_finite()) {
                 return fail(res, it, None);
             }
-            lin.apply(mesh, state, &corr, dl);
-            // Converged when the correction of each group (r, q, F, M) is below the tolerance
-            // relative to the group's size: the state is then within about that of the discrete
-            // solution (quadratically less for the exact Jacobian).
-            let small = (0..4).all(|g| step[g] <= self.tolerance * size[g] + 1e-13);
-            if small && dl.abs() <= self.tolerance * (1.0 + state.lambda.abs()) {
-                return Ok(Converged { lin, iterations: it + 1, k_nonlocal: knl });
+            l.apply(mesh, state, &corr, dl);
+            if finishing {
+                let lin = lin.expect("a linearisation was made");
+                return Ok(Converged { lin, iterations: it + 1, k_nonlocal: knl, factorisations });
             }
+            // Size of the correction of each group (r, q, F, M) relative to the group's size
+            // and the tolerance.
+            let mut rho = dl.abs() / (self.tolerance * (1.0 + state.lambda.abs()));
+            for g in 0..4 {
+                rho = rho.max(step[g] / (self.tolerance * size[g] + 1e-13));
+            }
+            let theta = prev_rho.map(|p| rho / p);
+            let converged = rho <= 1.0 || theta.is_some_and(|t| t < 0.5 && t / (1.0 - t) * rho <= 1.0);
+            if converged {
+                if exact && !fresh {
+                    finishing = true;
+                    refactor = true;
+                    continue;
+                }
+                let lin = lin.expect("a linearisation was made");
+                return Ok(Converged { lin, iterations: it + 1, k_nonlocal: knl, factorisations });
+            }
+            refactor = theta.is_some_and(|t| t > CHORD_THETA);
+            prev_rho = Some(rho);
         }
         fail(best, max_it, None)
     }
@@ -305,7 +364,17 @@ impl NonlinearRod {
             total_it += conv.iterations;
             let start_count = conv.lin.shooting_count()?.0;
             let mut step = target - state.lambda;
+            // conv.lin is on `mesh` (false after the predictor was carried to a finer mesh).
+            let mut on_mesh = true;
             while state.lambda != target {
+                if !on_mesh {
+                    conv = match self.newton(&setup, &mesh, &mut state, None, &[]) {
+                        Ok(c) => c,
+                        Err(f) => return Err(no_convergence(f, target, state.lambda, step)),
+                    };
+                    total_it += conv.iterations;
+                    on_mesh = true;
+                }
                 let tangent = conv.lin.solve();
                 let lam_try = if (target - state.lambda).abs() <= step.abs() * (1.0 + 1e-12) {
                     target
@@ -315,13 +384,37 @@ impl NonlinearRod {
                 let mut trial = state.clone();
                 conv.lin.apply(&mesh, &mut trial, &tangent, lam_try - state.lambda);
                 trial.lambda = lam_try;
-                match self.newton(&setup, &mesh, &mut trial, None, &[]) {
+                // Choose the mesh for the predicted deformation before converging on it.
+                if remeshes < 4 {
+                    let extra = Extra {
+                        k_nonlocal: conv.k_nonlocal.as_deref(),
+                        loads: &[],
+                        jacobian_at_zero_load: false,
+                    };
+                    let predicted = super::collocation::turning(&setup.model, &mesh, &trial, &extra)?;
+                    if predicted > 1.25 * self.discretisation.max_turning {
+                        let length = mesh.h * mesh.panels as f64;
+                        let panels = self.panels_for(length, 1.1 * predicted / mesh.h)?;
+                        if panels > mesh.panels {
+                            let finer = Mesh::new(panels, length, self.discretisation.stages);
+                            trial = trial.remeshed(&mesh, &finer);
+                            state = state.remeshed(&mesh, &finer);
+                            mesh = finer;
+                            remeshes += 1;
+                            on_mesh = false;
+                        }
+                    }
+                }
+                let jacobian = if on_mesh { Some(conv.lin.clone()) } else { None };
+                let last = lam_try == target;
+                match self.newton_with(&setup, &mesh, &mut trial, None, &[], jacobian, last) {
                     Ok(c) => {
                         total_it += c.iterations;
                         steps += 1;
-                        let easy = c.iterations <= 4;
+                        let easy = c.factorisations <= 1 || c.iterations <= 4;
                         state = trial;
                         conv = c;
+                        on_mesh = true;
                         if easy {
                             step *= 2.0;
                         }

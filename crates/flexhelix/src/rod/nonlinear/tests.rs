@@ -74,3 +74,55 @@ fn determinant_sign_and_eigenvalue_count_agree() {
     assert_eq!(counts[4].abs_diff(counts[5]), 2, "{counts:?}");
     assert_eq!(counts[0], counts[1]);
 }
+
+/// Chord Newton (factorisations of the rest state reused, refactored on slow contraction) and
+/// full Newton (a fresh Jacobian every iteration, the reference) converge to the same discrete
+/// solution; the chord residual update equals a fresh linearisation's residual.
+#[test]
+fn chord_newton_matches_full_newton() {
+    use super::collocation::{Extra, Linearisation, State};
+    use super::loads::{Motion, RftDrag};
+    let h = Helix::with_turns(0.4e-6, 1.5e-6, 3.0, 0.01e-6).unwrap();
+    let rest = RestShape::helix(h);
+    let rod = NonlinearRod::new(2e-24, 1.6e-24).unwrap();
+    let rft = crate::Rft::slender(1e-3, &h, crate::RftLambda::Turn).unwrap();
+    let loads = LoadSet::new().with_local(RftDrag::new(rft, Motion::Flow { velocity: [0.0, 0.0, 1.0] }));
+    let setup = rod.setup(&rest, &loads);
+    let mesh = rod.initial_mesh(&setup).unwrap();
+    let extra = Extra { k_nonlocal: None, loads: &[], jacobian_at_zero_load: false };
+    let rest_state = State::rest(&setup.model, &mesh);
+    let rest_lin = Linearisation::new(&setup.model, &mesh, &rest_state, &extra).unwrap();
+    // Linear predictor to the load, then both Newton variants from it.
+    let mut pred = rest_state.clone();
+    let t = rest_lin.solve();
+    rest_lin.apply(&mesh, &mut pred, &t, 2.5e-4);
+    // The chord residual update is the residual of a fresh linearisation.
+    let mut chord_lin = rest_lin.clone();
+    chord_lin.refresh(&setup.model, &mesh, &pred, &extra).unwrap();
+    let fresh = Linearisation::new(&setup.model, &mesh, &pred, &extra).unwrap();
+    assert!((chord_lin.residual - fresh.residual).abs() <= 1e-12 * fresh.residual);
+    assert!((chord_lin.turning - fresh.turning).abs() <= 1e-12 * fresh.turning);
+    let mut full = pred.clone();
+    let mut full_its = 0;
+    for _ in 0..30 {
+        let lin = Linearisation::new(&setup.model, &mesh, &full, &extra).unwrap();
+        let c = lin.solve();
+        lin.apply(&mesh, &mut full, &c, 0.0);
+        full_its += 1;
+        if c.a.iter().fold(0.0f64, |m, v| m.max(v.abs())) < 1e-14 {
+            break;
+        }
+    }
+    let mut chord = pred.clone();
+    let conv = rod.newton_with(&setup, &mesh, &mut chord, None, &[], Some(rest_lin), false).ok().unwrap();
+    assert!(conv.factorisations < full_its, "{} factorisations, full Newton {full_its}", conv.factorisations);
+    let dz = full.joints[mesh.panels][2] - rest_state.joints[mesh.panels][2];
+    assert!(dz > 0.05, "a large deformation: {dz}");
+    let err = full
+        .joints
+        .iter()
+        .zip(&chord.joints)
+        .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+        .fold(0.0f64, f64::max);
+    assert!(err < 1e-9 * dz, "chord vs full Newton: {err:e} (dz {dz})");
+}
