@@ -561,7 +561,6 @@ fn refresh_panel(
     pl: &mut PanelLin,
 ) -> Result<(), NonlinearError> {
     let s = mesh.stages();
-    let n = NY * s;
     let (fs, _, _, rate) = stage_values(model, mesh, state, k, extra, false)?;
     let (g, hres, residual) = panel_residuals(mesh, state, k, &fs);
     let mut z: Vec<f64> = g.iter().map(|v| -v).collect();
