@@ -4,7 +4,7 @@ use crate::case::{Case, Filament, HelixExtent, Load};
 use flexhelix::geometry::{CurveDiscretisation, GeometryError, Helix, Shape};
 use flexhelix::hydro::sbt::{H_MIN_OVER_A, SbtError};
 use flexhelix::hydro::{Model, ModelKind};
-use flexhelix::{LinearRod, LoadCase, Problem, ProblemError};
+use flexhelix::{LinearRod, LoadCase, NonlinearProblem, NonlinearRod, Problem, ProblemError, RestShape};
 
 /// The case's helix (an error naming the shape for other shapes).
 ///
@@ -36,7 +36,8 @@ pub fn helix(case: &Case) -> Result<Helix, String> {
             e => format!("[filament] {e}"),
         }),
         other => Err(format!(
-            "filament.shape = \"{}\": the rod solver handles helices only; use `flexhelix resistance` for other shapes",
+            "filament.shape = \"{}\": the linear rod solver handles helices only (straight rods go through the \
+             nonlinear rod's linearisation); use `flexhelix resistance` for other shapes",
             other.shape_name()
         )),
     }
@@ -57,7 +58,22 @@ pub fn model(case: &Case) -> Model {
     }
 }
 
-/// The library problem of a case.
+/// The library load case of a case.
+pub fn load_case(case: &Case) -> LoadCase {
+    match case.load {
+        Load::AxialFlow { speed } => LoadCase::AxialFlow { speed },
+        Load::Rotation { angular_velocity } => LoadCase::Rotation { angular_velocity },
+        Load::Weight { force_per_length, direction } => LoadCase::Weight { force_per_length, direction },
+        Load::Field { field, susceptibility_anisotropy, direction, .. } => {
+            LoadCase::Field { field, susceptibility_anisotropy, direction }
+        }
+        Load::EndForce { force, line_of_action, direction, moment } => {
+            LoadCase::EndForce { force, line_of_action, direction, moment }
+        }
+    }
+}
+
+/// The library problem of a case (the linear theory on a helix).
 ///
 /// # Errors
 /// The helix's and the rod's parameter errors, naming the keys.
@@ -65,22 +81,44 @@ pub fn problem(case: &Case) -> Result<Problem, String> {
     let helix = helix(case)?;
     let rod = LinearRod::new(case.elasticity.bending_stiffness, case.elasticity.twist_stiffness)
         .map_err(|e| format!("[elasticity] {e}"))?;
-    let load = match case.load {
-        Load::AxialFlow { speed } => LoadCase::AxialFlow { speed },
-        Load::Rotation { angular_velocity } => LoadCase::Rotation { angular_velocity },
-        Load::Weight { force_per_length, direction } => LoadCase::Weight { force_per_length, direction },
-        Load::Field { field, susceptibility_anisotropy, direction, .. } => {
-            LoadCase::Field { field, susceptibility_anisotropy, direction }
-        }
-        Load::EndForce { force, line_of_action, direction } => {
-            LoadCase::EndForce { force, line_of_action, direction }
-        }
-    };
     Ok(Problem {
         helix,
         rod,
         viscosity: case.viscosity,
-        load,
+        load: load_case(case),
+        model: model(case),
+        rft_lambda: case.hydrodynamics.rft_lambda,
+    })
+}
+
+/// The geometrically exact rod's problem of a case: a helix or a straight rod (used for
+/// `theory = "nonlinear"`, and for the straight rod's linear theory).
+///
+/// # Errors
+/// The shape's and the rod's parameter errors, naming the keys.
+pub fn nonlinear(case: &Case) -> Result<NonlinearProblem, String> {
+    let rest = match &case.filament {
+        Filament::Straight { length, filament_radius } => RestShape::straight(*length, *filament_radius)
+            .map_err(|e| {
+                format!(
+                    "filament.length = {length:e} m, filament.filament_radius = {filament_radius:e} m: {e}"
+                )
+            })?,
+        Filament::Helix { .. } => RestShape::helix(helix(case)?),
+        other => {
+            return Err(format!(
+                "filament.shape = \"{}\": the rod solvers take helices and straight rods; use `flexhelix resistance` for other shapes",
+                other.shape_name()
+            ));
+        }
+    };
+    let rod = NonlinearRod::new(case.elasticity.bending_stiffness, case.elasticity.twist_stiffness)
+        .map_err(|e| format!("[elasticity] {e}"))?;
+    Ok(NonlinearProblem {
+        rest,
+        rod,
+        viscosity: case.viscosity,
+        load: load_case(case),
         model: model(case),
         rft_lambda: case.hydrodynamics.rft_lambda,
     })
@@ -111,20 +149,14 @@ pub fn shape(case: &Case) -> Result<(Shape, f64), String> {
 /// The message of a library problem error, naming the case-file keys it is about.
 pub fn problem_error(case: &Case, e: &ProblemError) -> String {
     match e {
-        ProblemError::Sbt(SbtError::SegmentsOutOfRange { n, min, max, reason }) => {
-            match case.hydrodynamics.segments {
-                Some(_) => format!(
-                    "hydrodynamics.segments = {n}: outside the allowed range {min}..={max} for this helix and \
-                     filament_radius ({reason})"
-                ),
-                None => format!("hydrodynamics.model = \"sbt\": {e}"),
-            }
-        }
-        ProblemError::Sbt(SbtError::NoStableSegmentCount { reason }) => format!(
-            "hydrodynamics.model = \"sbt\": no segment count is stable for this helix ({reason}); use a \
-             thinner filament_radius or model = \"rft\""
+        // One wording for every command: `resistance` reports the same errors through sbt_error.
+        ProblemError::Sbt(e) => sbt_error(case, e),
+        ProblemError::Nonlinear(flexhelix::NonlinearError::Sbt(e)) => sbt_error(case, e),
+        ProblemError::Nonlinear(e) => format!("elasticity.theory = \"nonlinear\": {e}"),
+        e @ ProblemError::NotOnDeformedShape { .. } => format!(
+            "hydrodynamics.model = \"{}\" with elasticity.theory = \"nonlinear\": {e}",
+            case.hydrodynamics.model.name()
         ),
-        ProblemError::Sbt(e @ SbtError::TooThin { .. }) => sbt_error(case, e),
         ProblemError::TooLong { .. } => match &case.filament {
             Filament::Helix { extent: HelixExtent::Turns(n), .. } => format!("filament.turns = {n}: {e}"),
             Filament::Helix { extent: HelixExtent::Length(l), .. } => {
@@ -149,19 +181,20 @@ pub fn sbt_error(case: &Case, e: &SbtError) -> String {
         SbtError::SegmentsOutOfRange { .. } => {
             format!("slender-body theory with filament.filament_radius = {a:e} m: {e}")
         }
-        SbtError::NoStableSegmentCount { reason } => format!(
-            "slender-body theory: no segment count is stable for this filament ({reason}); use a thinner \
-             filament.filament_radius"
-        ),
+        SbtError::NoStableSegmentCount { reason } => {
+            format!("hydrodynamics.model = \"sbt\": no segment count is allowed for this filament: {reason}")
+        }
         SbtError::TooThick { filament_radius, curvature_radius } => format!(
             "filament.filament_radius = {filament_radius:e} m is not smaller than the radius of curvature \
-             {curvature_radius:e} m of the centreline{}: the filament must be thinner than its bend (a < R)",
+             {curvature_radius:e} m of the centreline{}: the filament must be thinner than its bend \
+             (a < 1/kappa)",
             if matches!(case.filament, Filament::Ring { .. }) { " (filament.radius)" } else { "" }
         ),
         SbtError::TooThin { filament_radius, size } => format!(
             "filament.filament_radius = {filament_radius:e} m is too thin for slender-body theory in double \
              precision: it must be at least {:e} of the filament's size {size:e} m (length or largest \
-             coordinate), i.e. >= {:e} m, or the collocation points are lost to rounding",
+             coordinate), i.e. >= {:e} m, or the collocation points are lost to rounding; use a thicker \
+             filament.filament_radius or hydrodynamics.model = \"rft\"",
             flexhelix::hydro::sbt::MIN_RADIUS_RATIO,
             flexhelix::hydro::sbt::MIN_RADIUS_RATIO * size
         ),
@@ -176,10 +209,13 @@ pub fn sbt_error(case: &Case, e: &SbtError) -> String {
             "the shortest slender-body segment is {:.3} a, below the stability limit {H_MIN_OVER_A} a \
              (a = filament.filament_radius = {filament_radius:e} m, {segments} segments){}",
             shortest / filament_radius,
-            if *given {
-                ": give fewer hydrodynamics.segments"
-            } else {
-                ": give hydrodynamics.segments explicitly (fewer)"
+            match (&case.filament, *given) {
+                (Filament::Polyline { points, closed, .. }, _) => format!(
+                    ": give fewer hydrodynamics.segments, e.g. {} (one per edge, each edge is long enough)",
+                    if *closed { points.len() } else { points.len() - 1 }
+                ),
+                (_, true) => ": give fewer hydrodynamics.segments".to_string(),
+                (_, false) => ": give hydrodynamics.segments explicitly (fewer)".to_string(),
             }
         ),
         SbtError::Geometry(GeometryError::PolylineSelfCrossing { first, second, distance, diameter }) => {

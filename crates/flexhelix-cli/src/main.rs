@@ -4,7 +4,7 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 use flexhelix_cli::output::{UserError, case_error, read_case, write_atomic};
 use flexhelix_cli::shipped::{SHIPPED_CASES, summary_line};
-use flexhelix_cli::{reproduce, resistance, solve, stiffness, sweep};
+use flexhelix_cli::{continuation, reproduce, resistance, solve, stiffness, sweep};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -15,6 +15,10 @@ use std::process::ExitCode;
     about = "Deformation of a flexible helical filament by flow and fields (Kim & Powers 2005)"
 )]
 struct Cli {
+    /// Treat every warning (a bare number read as SI, a value outside the physical range, a
+    /// result outside linear theory) as an error: exit code 2.
+    #[arg(long, global = true)]
+    strict: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -34,9 +38,41 @@ enum Command {
         /// Also write a CSV of s, K, N, F, M, theta and dr along the filament.
         #[arg(long, value_name = "FILE.csv")]
         profile: Option<PathBuf>,
+        /// Also draw the rest and deformed centrelines (side and end on, um) to FILE.png or FILE.svg.
+        #[arg(long, value_name = "FILE.png|FILE.svg")]
+        plot: Option<PathBuf>,
         /// Number of intervals in the profile.
         #[arg(long, default_value_t = 400, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
         samples: u32,
+    },
+    /// Follow the equilibrium branch of the geometrically exact rod from zero load to --to
+    /// (pseudo-arclength: passes folds; folds and bifurcations located).
+    #[command(
+        after_help = "Writes DIR/branch.csv (load, dz, tip_x, tip_y, tip_z, tip_rotation_angle, linear_dz, stable), \
+DIR/branch.json and DIR/branch.svg/.png.\nExamples:\n  flexhelix continuation cases/close-coil-pulled-nonlinear.toml --to \"2 pN\" --out branch\n  \
+flexhelix continuation cases/euler-column.toml --to \"2 pN\" --steps 40 --out euler --json"
+    )]
+    Continuation {
+        /// Case file (TOML); its load kind and direction set the load that grows.
+        case: PathBuf,
+        /// Final magnitude of the case's load (its main key), with units, e.g. "5 pN", "50 um/s".
+        #[arg(long, value_name = "VALUE", allow_hyphen_values = true)]
+        to: String,
+        /// Steps the branch would take if it were straight (the first arclength step is 1/steps).
+        #[arg(long, default_value_t = 100, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+        steps: u32,
+        /// Output directory.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Print branch.json instead of the summary.
+        #[arg(long)]
+        json: bool,
+        /// No progress spinner.
+        #[arg(long)]
+        quiet: bool,
+        /// Write into a non-empty directory, replacing files of the same names.
+        #[arg(long)]
+        force: bool,
     },
     /// The 6 x 6 slender-body resistance matrix of the case's filament (any shape).
     #[command(after_help = "Example:\n  flexhelix resistance cases/open-coil-rotation-sbt.toml --json\n\n\
@@ -78,6 +114,7 @@ enum Command {
         force: bool,
     },
     /// Bending stiffness A for which a case's |dz(L)| equals an observed extension (C/A kept).
+    #[command(group(clap::ArgGroup::new("observation").required(true).multiple(false).args(["extension", "slope"])))]
     #[command(after_help = "Units of --slope: s (m per m/s) for axial-flow, m s or um/Hz for rotation, \
 m^2/N for weight, m/N for end-force.\nExamples:\n  flexhelix stiffness cases/open-coil-rotation.toml --extension 0.2um\n  \
 flexhelix stiffness cases/close-coil-axial-flow.toml --slope 0.05s --json")]
@@ -85,16 +122,10 @@ flexhelix stiffness cases/close-coil-axial-flow.toml --slope 0.05s --json")]
         /// Case file (TOML); its bending stiffness only sets C/A.
         case: PathBuf,
         /// Observed |dz(L)| (a length, e.g. 0.2um).
-        #[arg(
-            long,
-            value_name = "LEN",
-            required_unless_present = "slope",
-            conflicts_with = "slope",
-            allow_hyphen_values = true
-        )]
+        #[arg(long, value_name = "LEN", group = "observation", allow_hyphen_values = true)]
         extension: Option<String>,
         /// Observed extension per unit load (e.g. 0.05s per m/s of flow).
-        #[arg(long, value_name = "VALUE", allow_hyphen_values = true)]
+        #[arg(long, value_name = "VALUE", group = "observation", allow_hyphen_values = true)]
         slope: Option<String>,
         /// Print the JSON document instead of the summary.
         #[arg(long)]
@@ -137,24 +168,30 @@ A sweep file:\n  base = \"../cases/open-coil-rotation.toml\"   # relative to the
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
+    let options = flexhelix_case::Options { strict: cli.strict };
     match cli.command {
-        Command::Solve { case, json, profile, samples } => {
+        Command::Solve { case, json, profile, plot, samples } => {
             let c = read_case(&case)?;
-            let solved = flexhelix_case::run::solve(&c).map_err(|e| case_error(&case, e))?;
-            let (problem, report) = (&solved.problem, &solved.report);
+            let solved = flexhelix_case::run::solve_with(&c, options).map_err(|e| case_error(&case, e))?;
+            let report = &solved.report;
             if let Some(path) = profile {
                 let bytes = solve::profile_csv(&solved.solution, samples as usize)?;
                 write_atomic(&path, &bytes).with_context(|| format!("--profile {}", path.display()))?;
             }
+            if let Some(path) = plot {
+                solve::write_shape_plot(&solved.solution, &path)
+                    .with_context(|| format!("--plot {}", path.display()))?;
+            }
             if json {
                 println!("{}", serde_json::to_string_pretty(report)?);
             } else {
-                print!("{}", solve::summary(&c, problem, report));
+                print!("{}", solve::summary(&c, report));
             }
         }
         Command::Resistance { case, json } => {
             let c = read_case(&case)?;
-            let report = flexhelix_case::run::resistance(&c).map_err(|e| case_error(&case, e))?;
+            let report =
+                flexhelix_case::run::resistance_with(&c, options).map_err(|e| case_error(&case, e))?;
             if json {
                 println!("{}", serde_json::to_string_pretty(&report)?);
             } else {
@@ -163,7 +200,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Cases { name: None } => {
             for (name, text) in SHIPPED_CASES {
-                println!("{:<28} {}", name.trim_end_matches(".toml"), summary_line(text));
+                let name = name.trim_end_matches(".toml");
+                // Whole first sentences, wrapped under the description column.
+                for (i, line) in wrap(&summary_line(text), 72).iter().enumerate() {
+                    println!("{:<28} {line}", if i == 0 { name } else { "" });
+                }
             }
             println!("\nThe same files are in cases/ of the source tree; `flexhelix cases NAME` prints one.");
         }
@@ -178,16 +219,44 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::CaseReference => print!("{}", flexhelix_case::case_reference()),
         Command::Stiffness { case, extension, slope, json } => {
-            stiffness::run(&stiffness::StiffnessArgs { case, extension, slope, json })?;
+            stiffness::run(&stiffness::StiffnessArgs { case, extension, slope, json, options })?;
+        }
+        Command::Continuation { case, to, steps, out, json, quiet, force } => {
+            continuation::run(&continuation::ContinuationArgs {
+                case,
+                to,
+                steps: steps as usize,
+                out,
+                json,
+                quiet,
+                force,
+            })?;
         }
         Command::Sweep { sweep, merge, out, shard, force, quiet } => {
-            sweep::run(&sweep::SweepArgs { sweep, merge, out, shard, force, quiet })?;
+            sweep::run(&sweep::SweepArgs { sweep, merge, out, shard, force, quiet, options })?;
         }
         Command::Reproduce { out, json, quiet, force } => {
             reproduce::run(&reproduce::ReproduceArgs { out, json, quiet, force })?;
         }
     }
     Ok(())
+}
+
+/// `text` in lines of at most `width` characters (words longer than that stand alone).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let cur = lines.last_mut().expect("one line");
+        if !cur.is_empty() && cur.len() + 1 + word.len() > width {
+            lines.push(word.to_string());
+        } else {
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+        }
+    }
+    lines
 }
 
 fn main() -> ExitCode {

@@ -84,9 +84,11 @@ fn measure_timings() {
     let n: usize = std::env::var("NL_SBT_N").ok().and_then(|v| v.parse().ok()).unwrap_or(300);
     let motion = Motion::Flow { velocity: [0.0, 0.0, 1.0] };
     let t = Instant::now();
-    let fitted = SbtDrag::fitted_surrogate(&rest, ETA, n, motion).unwrap();
-    let sbt = Arc::new(SbtDrag::new(&rest, ETA, Some(n), Collocation::Point, fitted).unwrap());
-    eprintln!("sbt setup {:.1} ms, fitted surrogate {fitted:?}", t.elapsed().as_secs_f64() * 1e3);
+    // The slender-body RFT stand-in, as a case file builds it (the solver refits it).
+    let slender = Rft::slender(ETA, &h, RftLambda::Turn).unwrap();
+    let sbt = Arc::new(SbtDrag::new(&rest, ETA, Some(n), Collocation::Point, slender).unwrap());
+    let _ = motion;
+    eprintln!("sbt setup {:.1} ms", t.elapsed().as_secs_f64() * 1e3);
     let sbt_loads = LoadSet::new()
         .with_nonlocal(NonlocalLoad { hydro: sbt, motion: Motion::Flow { velocity: [0.0, 0.0, 1.0] } });
     let t = Instant::now();
@@ -114,4 +116,29 @@ fn close_coil_default_matches_the_reference() {
     let e = norm(sub(sol.tip_summary().position, reference.tip_summary().position));
     assert!(e < 1e-8 * reference.dz(), "tip error {:e} of dz", e / reference.dz());
     assert!(sol.warnings().is_empty(), "{:?}", sol.warnings());
+}
+
+/// SBT on the deformed close coil converges from the slender-body RFT stand-in (as a case file
+/// builds the load; it diverged before the solver refitted the stand-in) to the same discrete
+/// solution as from the stand-in fitted to the undeformed shape.
+#[test]
+fn close_coil_sbt_converges_from_either_stand_in() {
+    use flexhelix::hydro::sbt::Collocation;
+    use flexhelix::rod::nonlinear::{NonlocalLoad, SbtDrag};
+    use std::sync::Arc;
+    let (h, rest, _, speed) = setup();
+    let rod = NonlinearRod::new(A, A).unwrap();
+    let motion = Motion::Flow { velocity: [0.0, 0.0, 1.0] };
+    let n = 150;
+    let solve = |stand_in: Rft| {
+        let sbt = Arc::new(SbtDrag::new(&rest, ETA, Some(n), Collocation::Point, stand_in).unwrap());
+        rod.solve(&rest, &LoadSet::new().with_nonlocal(NonlocalLoad { hydro: sbt, motion }), speed).unwrap()
+    };
+    let slender = solve(Rft::slender(ETA, &h, RftLambda::Turn).unwrap());
+    let fitted = solve(SbtDrag::fitted_surrogate(&rest, ETA, n, motion).unwrap());
+    let dz = fitted.dz();
+    assert!(dz > 0.01 * h.length(), "a large deformation: dz/L = {}", dz / h.length());
+    let e = norm(sub(slender.tip_summary().position, fitted.tip_summary().position));
+    assert!(e < 1e-8 * dz, "tip {:e} of dz apart", e / dz);
+    eprintln!("sbt N = {n}: {:?} / {:?}", slender.stats(), fitted.stats());
 }

@@ -177,33 +177,9 @@ impl SbtDrag {
         let segs = p.centreline().segments();
         let v: Vec<Vec3> = segs.iter().map(|s| motion.velocity(s.mid)).collect();
         let k = solver.solve_velocities(&v)?;
-        // K = -zp v_perp - zl v_par: normal equations in (zp, zl).
-        let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        for (s, (vi, ki)) in segs.iter().zip(v.iter().zip(k.force_density())) {
-            let t = s.tangent;
-            let vt = crate::numerics::vec3::dot(t, *vi);
-            let par = crate::numerics::vec3::scale(vt, t);
-            let perp = crate::numerics::vec3::sub(*vi, par);
-            let (p, q) = (crate::numerics::vec3::scale(-1.0, perp), crate::numerics::vec3::scale(-1.0, par));
-            a11 += crate::numerics::vec3::dot(p, p);
-            a12 += crate::numerics::vec3::dot(p, q);
-            a22 += crate::numerics::vec3::dot(q, q);
-            b1 += crate::numerics::vec3::dot(p, *ki);
-            b2 += crate::numerics::vec3::dot(q, *ki);
-        }
-        let det = a11 * a22 - a12 * a12;
-        let (zp, zl) = if det.abs() > 1e-12 * a11 * a22 {
-            ((b1 * a22 - b2 * a12) / det, (a11 * b2 - a12 * b1) / det)
-        } else {
-            // Only one direction of motion seen: one coefficient, ratio 2 as in Eqs. (10)-(11).
-            let zp = (b1 + 0.5 * b2) / (a11 + a12 + 0.25 * a22).max(f64::MIN_POSITIVE);
-            (zp, 0.5 * zp)
-        };
-        Rft::new(zp.max(1e-3 * zl.abs()).abs(), zl.abs().max(1e-3 * zp.abs())).map_err(|_| {
-            NonlinearError::BadInput { name: "fitted zeta_perp", value: zp, reason: "not positive" }
-        })
+        let t: Vec<Vec3> = segs.iter().map(|s| s.tangent).collect();
+        fit_local_drag(&t, &v, k.force_density())
     }
-
     /// Solves Q K = v on `c`.
     fn solve(&self, c: Centreline, v: &[Vec3]) -> Result<Vec<Vec3>, NonlinearError> {
         let p = SbtProblem::builder_from_centreline(c, self.filament_radius, self.viscosity)
@@ -216,6 +192,53 @@ impl SbtDrag {
         }
         Ok(SbtSolver::dense(&p)?.solve_velocities(v)?.force_density().to_vec())
     }
+}
+
+/// The local drag law K = -zeta_perp v_perp - zeta_par (t.v) t closest (least squares) to the
+/// force densities `k` of points with tangents `t` moving at `v`: the Jacobian stand-in of a
+/// nonlocal model (Eqs. 9-11 with fitted coefficients).
+pub(crate) fn fit_local_drag(t: &[Vec3], v: &[Vec3], k: &[Vec3]) -> Result<Rft, NonlinearError> {
+    use crate::numerics::vec3::{dot, scale, sub};
+    // Normal equations in (zp, zl).
+    let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for ((ti, vi), ki) in t.iter().zip(v).zip(k) {
+        let par = scale(dot(*ti, *vi), *ti);
+        let (p, q) = (scale(-1.0, sub(*vi, par)), scale(-1.0, par));
+        a11 += dot(p, p);
+        a12 += dot(p, q);
+        a22 += dot(q, q);
+        b1 += dot(p, *ki);
+        b2 += dot(q, *ki);
+    }
+    let det = a11 * a22 - a12 * a12;
+    let (zp, zl) = if det.abs() > 1e-12 * a11 * a22 {
+        ((b1 * a22 - b2 * a12) / det, (a11 * b2 - a12 * b1) / det)
+    } else {
+        // Only one direction of motion seen: one coefficient, ratio 2 as in Eqs. (10)-(11).
+        let zp = (b1 + 0.5 * b2) / (a11 + a12 + 0.25 * a22).max(f64::MIN_POSITIVE);
+        (zp, 0.5 * zp)
+    };
+    Rft::new(zp.max(1e-3 * zl.abs()).abs(), zl.abs().max(1e-3 * zp.abs()))
+        .map_err(|_| NonlinearError::BadInput { name: "fitted zeta_perp", value: zp, reason: "not positive" })
+}
+
+/// The stand-in fitted to the nonlocal density `k` (per unit load, internal units) of `state`.
+pub(crate) fn fitted_stand_in(
+    nl: &NonlocalLoad,
+    model: &Model,
+    state: &State,
+    k: &[Vec3],
+) -> Result<Rft, NonlinearError> {
+    let l = model.units.len;
+    let mut t = Vec::with_capacity(k.len());
+    let mut v = Vec::with_capacity(k.len());
+    for y in &state.stages {
+        t.push(rotation::rotate(rotation::normalized([y[3], y[4], y[5], y[6]]), [0.0, 0.0, 1.0]));
+        v.push(nl.motion.velocity([y[0] * l, y[1] * l, y[2] * l]));
+    }
+    let kd = model.units.kdens;
+    let ksi: Vec<Vec3> = k.iter().map(|x| x.map(|c| c * kd)).collect();
+    fit_local_drag(&t, &v, &ksi)
 }
 
 /// Tangent segments through the rest shape (placed).

@@ -22,16 +22,18 @@
 pub mod collocation;
 pub mod contact;
 pub mod continuation;
+mod deformation;
 pub mod elliptic;
 pub mod gauss;
 pub mod hydro;
 mod linalg;
+mod linearised;
 pub mod loads;
 pub mod rest;
 pub mod rotation;
 pub mod solution;
 pub mod solver;
-mod system;
+pub(crate) mod system;
 
 pub use collocation::Discretisation;
 pub use continuation::{Branch, BranchPoint, ContinuationOptions, CriticalKind, CriticalPoint};

@@ -232,6 +232,9 @@ impl NonlinearRod {
         let mut prev_rho: Option<f64> = None;
         let mut factorisations = 0;
         let mut finishing = false;
+        // The iterate before the last chord step, restored when the next chord correction
+        // shows that step diverging.
+        let mut before_chord: Option<State> = None;
         for it in 0..max_it {
             let knl = match nonlocal {
                 Some(nl) => match hydro::evaluate(nl, &setup.model, mesh, state) {
@@ -248,7 +251,9 @@ impl NonlinearRod {
                     Ok(()) => l,
                     Err(e) => return fail(f64::NAN, it, Some(e)),
                 },
-                _ => match Linearisation::new(&setup.model, mesh, state, &extra) {
+                _ => match stand_in_model(setup, state, knl.as_deref())
+                    .and_then(|m| Linearisation::new(m.as_ref().unwrap_or(&setup.model), mesh, state, &extra))
+                {
                     Ok(l) => {
                         factorisations += 1;
                         lin.insert(l)
@@ -270,11 +275,6 @@ impl NonlinearRod {
             if !(step.iter().all(|v| v.is_finite()) && dl.is_finite()) {
                 return fail(res, it, None);
             }
-            l.apply(mesh, state, &corr, dl);
-            if finishing {
-                let lin = lin.expect("a linearisation was made");
-                return Ok(Converged { lin, iterations: it + 1, k_nonlocal: knl, factorisations });
-            }
             // Size of the correction of each group (r, q, F, M) relative to the group's size
             // and the tolerance.
             let mut rho = dl.abs() / (self.tolerance * (1.0 + state.lambda.abs()));
@@ -282,6 +282,23 @@ impl NonlinearRod {
                 rho = rho.max(step[g] / (self.tolerance * size[g] + 1e-13));
             }
             let theta = prev_rho.map(|p| rho / p);
+            // A chord correction larger than the previous one: the stale Jacobian no longer
+            // contracts. Discard it, return to the iterate before the last chord step (which
+            // caused the growth) and refactor there.
+            if !fresh && !finishing && theta.is_some_and(|t| t >= 1.0) {
+                if let Some(back) = before_chord.take() {
+                    *state = back;
+                }
+                refactor = true;
+                prev_rho = None;
+                continue;
+            }
+            before_chord = if fresh { None } else { Some(state.clone()) };
+            l.apply(mesh, state, &corr, dl);
+            if finishing {
+                let lin = lin.expect("a linearisation was made");
+                return Ok(Converged { lin, iterations: it + 1, k_nonlocal: knl, factorisations });
+            }
             let converged = rho <= 1.0 || theta.is_some_and(|t| t < 0.5 && t / (1.0 - t) * rho <= 1.0);
             if converged {
                 if exact && !fresh {
@@ -496,6 +513,27 @@ impl NonlinearRod {
         let l = setup.model.units.len;
         Ok([corr.a[13 * p] * l, corr.a[13 * p + 1] * l, corr.a[13 * p + 2] * l])
     }
+}
+
+/// With a nonlocal load, the model whose Jacobian stand-in is the local drag law fitted to the
+/// nonlocal density at the current iterate (`hydro::fitted_stand_in`): the Newton iteration then
+/// contracts at the rate set by the nonlocal part the fit misses (neighbouring turns, end
+/// effects), whatever stand-in the load was built with (with the slender-body RFT values of a
+/// close coil it diverged). None for local loads.
+fn stand_in_model(
+    setup: &Setup,
+    state: &State,
+    knl: Option<&[Vec3]>,
+) -> Result<Option<Model>, NonlinearError> {
+    let (Some(nl), Some(k)) = (setup.loads.nonlocal.as_ref(), knl) else { return Ok(None) };
+    // At zero nonlocal force (no motion) there is nothing to fit: keep the load's stand-in.
+    if k.iter().all(|v| *v == [0.0; 3]) {
+        return Ok(None);
+    }
+    let rft = hydro::fitted_stand_in(nl, &setup.model, state, k)?;
+    let mut m = (*setup.model).clone();
+    m.surrogate = Some((rft, nl.motion));
+    Ok(Some(m))
 }
 
 fn no_convergence(f: NewtonFailure, target: f64, reached: f64, step: f64) -> NonlinearError {

@@ -9,7 +9,10 @@ fn zero_load_gives_the_rest_state() {
     let rest = RestShape::helix(h);
     let rod = NonlinearRod::new(1e-24, 0.8e-24).unwrap();
     let sol = rod.solve(&rest, &LoadSet::new(), 0.0).unwrap();
-    assert!(sol.dz().abs() < 1e-20);
+    // The unloaded discrete solution is the collocation approximation of the helix: it differs
+    // from the exact rest shape by the discretisation error (measured 2.6e-14 L and 2.4e-14 rad
+    // at h |Omega0| = 1.4), far inside the stated tolerance.
+    assert!(sol.dz().abs() < 1e-12 * h.length(), "dz = {:e} L", sol.dz() / h.length());
     assert!(sol.tip_summary().rotation_angle < 1e-12);
 }
 
@@ -114,7 +117,15 @@ fn chord_newton_matches_full_newton() {
         }
     }
     let mut chord = pred.clone();
-    let conv = rod.newton_with(&setup, &mesh, &mut chord, None, &[], Some(rest_lin), false).ok().unwrap();
+    // The rest Jacobian is far from the loaded one: its first chord step diverges, is
+    // discarded, and the iteration refactors (before the fix it kept the divergent step).
+    let conv = match rod.newton_with(&setup, &mesh, &mut chord, None, &[], Some(rest_lin), false) {
+        Ok(c) => c,
+        Err(f) => panic!(
+            "chord Newton failed: residual {:e}, {} iterations, {:?}",
+            f.residual, f.iterations, f.error
+        ),
+    };
     assert!(conv.factorisations < full_its, "{} factorisations, full Newton {full_its}", conv.factorisations);
     let dz = full.joints[mesh.panels][2] - rest_state.joints[mesh.panels][2];
     assert!(dz > 0.05, "a large deformation: {dz}");
