@@ -42,7 +42,7 @@ fn benches(c: &mut Criterion) {
     let (first, last) = (&traj.snapshots[0], traj.snapshots.last().unwrap());
     eprintln!(
         "4-turn helix relaxation, 1 s: dz/L {:.4} -> {:.3e}, E {:.3e} -> {:.3e} J, bending time {:.3e} s; \
-         {} steps ({} rejected, {} Newton iterations), steps {:.3e} .. {:.3e} s; explicit limit {:.3e} s \
+         {} steps ({} rejected, {} Newton iterations, {} factorisations), steps {:.3e} .. {:.3e} s; explicit limit {:.3e} s \
          ({:.3e} explicit steps); wall {:.3} s",
         first.dz / p.rest().length(),
         last.dz / p.rest().length(),
@@ -52,6 +52,7 @@ fn benches(c: &mut Criterion) {
         st.steps,
         st.rejected,
         st.newton_iterations,
+        st.factorisations,
         st.smallest_step,
         st.largest_step,
         st.explicit_limit,

@@ -58,13 +58,13 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("nonlinear_sbt");
     g.sample_size(10).measurement_time(Duration::from_secs(20));
     g.bench_function("close_coil_sbt_axial_flow_solve", |b| {
-        // The fitted stand-in for the Jacobian: with the slender-body RFT values Newton diverges
-        // on this close coil (the local drag overstates the shape sensitivity).
-        let motion = Motion::Flow { velocity: [0.0, 0.0, 1.0] };
-        let fitted = SbtDrag::fitted_surrogate(&rest, ETA, 300, motion).unwrap();
-        let sbt = Arc::new(SbtDrag::new(&rest, ETA, Some(300), Collocation::Point, fitted).unwrap());
+        // The slender-body RFT stand-in, as a case file builds the load: the solver refits it to
+        // the slender-body density at every fresh linearisation.
+        let sbt = Arc::new(SbtDrag::new(&rest, ETA, Some(300), Collocation::Point, rft).unwrap());
         let sbt_loads = LoadSet::new()
             .with_nonlocal(NonlocalLoad { hydro: sbt, motion: Motion::Flow { velocity: [0.0, 0.0, 1.0] } });
+        let sol = rod.solve(&rest, &sbt_loads, speed).unwrap();
+        eprintln!("close coil SBT N = 300: dz/L = {:.5}, {:?}", sol.dz() / h.length(), sol.stats());
         b.iter(|| black_box(rod.solve(&rest, black_box(&sbt_loads), speed).unwrap().dz()))
     });
     g.finish();

@@ -33,15 +33,17 @@ fn measure_error_vs_max_turning() {
     let tip_ref = reference.tip_summary().position;
     let dz = reference.dz();
     eprintln!("reference dz/L = {:.6}", dz / h.length());
-    for mt in [0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0] {
-        let d = Discretisation { max_turning: mt, ..Default::default() };
+    for (stages, mt) in
+        [4, 5, 6].into_iter().flat_map(|s| [0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0].map(|m| (s, m)))
+    {
+        let d = Discretisation { max_turning: mt, stages, ..Default::default() };
         let rod = NonlinearRod::new(A, A).unwrap().with_discretisation(d).unwrap();
         let t = Instant::now();
         let sol = rod.solve(&rest, &loads, speed).unwrap();
         let el = t.elapsed();
         let e = norm(sub(sol.tip_summary().position, tip_ref));
         eprintln!(
-            "max_turning {mt}: tip error {:.2e} of dz, {:?}, {:.1} ms, {:?}",
+            "stages {stages} max_turning {mt}: tip error {:.2e} of dz, {:?}, {:.1} ms, {:?}",
             e / dz,
             sol.stats(),
             el.as_secs_f64() * 1e3,

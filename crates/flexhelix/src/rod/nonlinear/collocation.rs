@@ -125,6 +125,14 @@ impl Mesh {
             .map(|(k, i)| self.stage_s(k, i))
             .collect()
     }
+    /// Positions in [0, 1] of a panel's start, stages and end (the interpolation nodes).
+    pub fn panel_nodes(&self) -> Vec<f64> {
+        let mut t = Vec::with_capacity(self.stages() + 2);
+        t.push(0.0);
+        t.extend(&self.tab.c);
+        t.push(1.0);
+        t
+    }
     /// Number of unknowns of the condensed system.
     pub fn condensed_len(&self) -> usize {
         NY * (self.panels + 1)
@@ -154,20 +162,14 @@ impl State {
         State { joints, stages, lambda: 0.0 }
     }
 
-    /// Values at the s + 2 points of panel k (start, stages, end) and their positions in [0, 1].
-    fn panel_points(&self, mesh: &Mesh, k: usize) -> (Vec<f64>, Vec<&Y>) {
+    /// Values at the s + 2 points of panel k (start, stages, end), at `Mesh::panel_nodes`.
+    pub(crate) fn panel_points(&self, mesh: &Mesh, k: usize) -> Vec<&Y> {
         let s = mesh.stages();
-        let mut t = Vec::with_capacity(s + 2);
         let mut v = Vec::with_capacity(s + 2);
-        t.push(0.0);
         v.push(&self.joints[k]);
-        for i in 0..s {
-            t.push(mesh.tab.c[i]);
-            v.push(&self.stages[k * s + i]);
-        }
-        t.push(1.0);
+        v.extend(&self.stages[k * s..(k + 1) * s]);
         v.push(&self.joints[k + 1]);
-        (t, v)
+        v
     }
 
     /// The state at internal arc length s by the degree s + 1 interpolant through the panel's
@@ -176,8 +178,8 @@ impl State {
         let x = (s / mesh.h).clamp(0.0, mesh.panels as f64);
         let k = (x.floor() as usize).min(mesh.panels - 1);
         let tau = x - k as f64;
-        let (t, v) = self.panel_points(mesh, k);
-        let l = basis(&t, tau);
+        let v = self.panel_points(mesh, k);
+        let l = basis(&mesh.panel_nodes(), tau);
         let mut y = [0.0; NY];
         for (w, yy) in l.iter().zip(v) {
             for c in 0..NY {

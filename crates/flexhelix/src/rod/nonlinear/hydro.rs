@@ -101,8 +101,10 @@ pub(crate) fn evaluate(
 }
 
 /// Largest N for which the deformed collocation system is factored densely; above it the
-/// undeformed (structured) solver preconditions GMRES on the deformed matrix.
-const DENSE_MAX: usize = 400;
+/// undeformed (structured) solver preconditions GMRES on the deformed matrix (the assembly of
+/// the deformed matrix, 9 N^2 entries, then costs more than the few GMRES iterations; at
+/// N = 300 on the close coil it replaces a dense LU several times as expensive).
+pub(crate) const DENSE_MAX: usize = 100;
 
 /// The paper's slender-body theory on the deformed centreline: N tangent segments of equal
 /// arc length through the deformed r(s) and t(s) (as `CurveDiscretisation::Tangent` on the
@@ -118,7 +120,7 @@ pub struct SbtDrag {
     collocation: Collocation,
     surrogate: Rft,
     /// Solver for the undeformed shape (preconditioner for N > DENSE_MAX).
-    rest_solver: Option<SbtSolver>,
+    pub(crate) rest_solver: Option<SbtSolver>,
 }
 
 impl SbtDrag {

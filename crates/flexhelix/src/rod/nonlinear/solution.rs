@@ -356,11 +356,4 @@ impl NonlinearSolution {
         let n = n.max(1);
         (0..=n).map(|k| self.position(self.length() * k as f64 / n as f64)).collect()
     }
-
-    /// Cheap interpolated position (for contact checks), m.
-    pub(crate) fn position_interpolated(&self, s: f64) -> Vec3 {
-        let l = self.model.units.len;
-        let y = self.state.interpolate(&self.mesh, s / l);
-        scale(l, [y[0], y[1], y[2]])
-    }
 }

@@ -72,6 +72,8 @@ pub(crate) struct Converged {
 
 /// Largest contraction per chord iteration before the Jacobian is refactored.
 const CHORD_THETA: f64 = 0.2;
+/// The same with a nonlocal load (whose Newton iteration is linear anyway).
+const CHORD_THETA_NONLOCAL: f64 = 0.6;
 
 /// The pseudo-arclength condition <t_x, x - x0> wx + t_l (lambda - lambda0) wl = ds.
 pub(crate) struct Arclength<'a> {
@@ -309,7 +311,10 @@ impl NonlinearRod {
                 let lin = lin.expect("a linearisation was made");
                 return Ok(Converged { lin, iterations: it + 1, k_nonlocal: knl, factorisations });
             }
-            refactor = theta.is_some_and(|t| t > CHORD_THETA);
+            // With a nonlocal load the Jacobian is a stand-in at every iterate, so a fresh one
+            // barely improves the contraction: refactor only when it is poor.
+            let limit = if nonlocal.is_some() { CHORD_THETA_NONLOCAL } else { CHORD_THETA };
+            refactor = theta.is_some_and(|t| t > limit);
             prev_rho = Some(rho);
         }
         fail(best, max_it, None)

@@ -137,3 +137,36 @@ fn chord_newton_matches_full_newton() {
         .fold(0.0f64, f64::max);
     assert!(err < 1e-9 * dz, "chord vs full Newton: {err:e} (dz {dz})");
 }
+
+/// SBT on the deformed shape: GMRES preconditioned by the undeformed structured solver (the
+/// fast path above `hydro::DENSE_MAX` segments) against the dense LU of the deformed matrix.
+#[test]
+fn sbt_gmres_on_the_deformed_shape_matches_the_dense_solve() {
+    use super::hydro::{DENSE_MAX, NonlocalLoad, SbtDrag};
+    use super::loads::Motion;
+    use crate::hydro::sbt::Collocation;
+    use std::sync::Arc;
+    let h = Helix::with_turns(0.6e-6, 0.5e-6, 3.5, 0.01e-6).unwrap();
+    let rest = RestShape::helix(h);
+    let rod = NonlinearRod::new(3.2e-24, 3.2e-24).unwrap();
+    let rft = crate::Rft::slender(1e-3, &h, crate::RftLambda::Turn).unwrap();
+    let n = 2 * DENSE_MAX;
+    let fast = SbtDrag::new(&rest, 1e-3, Some(n), Collocation::Point, rft).unwrap();
+    assert!(fast.rest_solver.is_some());
+    let mut dense = SbtDrag::new(&rest, 1e-3, Some(n), Collocation::Point, rft).unwrap();
+    dense.rest_solver = None;
+    let motion = Motion::Flow { velocity: [0.0, 0.0, 1.0] };
+    let solve = |d: SbtDrag, speed: f64| {
+        rod.solve(&rest, &LoadSet::new().with_nonlocal(NonlocalLoad { hydro: Arc::new(d), motion }), speed)
+            .unwrap()
+    };
+    let a = solve(fast, 1e-4);
+    let b = solve(dense, 1e-4);
+    let dz = b.dz();
+    assert!(dz > 0.01 * h.length(), "a large deformation: dz/L = {}", dz / h.length());
+    let e = crate::numerics::vec3::norm(crate::numerics::vec3::sub(
+        a.tip_summary().position,
+        b.tip_summary().position,
+    ));
+    assert!(e < 1e-9 * dz, "GMRES vs dense: tip {:e} of dz apart", e / dz);
+}
