@@ -414,16 +414,30 @@ impl NonlinearRod {
                         jacobian_at_zero_load: false,
                     };
                     let predicted = super::collocation::turning(&setup.model, &mesh, &trial, &extra)?;
-                    if predicted > 1.25 * self.discretisation.max_turning {
+                    let max_turning = self.discretisation.max_turning;
+                    if predicted > 1.25 * max_turning {
                         let length = mesh.h * mesh.panels as f64;
-                        let panels = self.panels_for(length, 1.1 * predicted / mesh.h)?;
-                        if panels > mesh.panels {
-                            let finer = Mesh::new(panels, length, self.discretisation.stages);
-                            trial = trial.remeshed(&mesh, &finer);
-                            state = state.remeshed(&mesh, &finer);
-                            mesh = finer;
-                            remeshes += 1;
-                            on_mesh = false;
+                        // A prediction far beyond what one mesh refinement resolves (or more panels
+                        // than allowed) means the step is too long for the linear predictor: shorten
+                        // it rather than trust the prediction. When the step is already tiny, Newton
+                        // on the current mesh decides.
+                        let panels = (predicted.is_finite() && predicted <= 8.0 * max_turning)
+                            .then(|| self.panels_for(length, 1.1 * predicted / mesh.h).ok())
+                            .flatten();
+                        match panels {
+                            None if step.abs() >= 1e-6 * target.abs() => {
+                                step *= 0.25;
+                                continue;
+                            }
+                            Some(panels) if panels > mesh.panels => {
+                                let finer = Mesh::new(panels, length, self.discretisation.stages);
+                                trial = trial.remeshed(&mesh, &finer);
+                                state = state.remeshed(&mesh, &finer);
+                                mesh = finer;
+                                remeshes += 1;
+                                on_mesh = false;
+                            }
+                            _ => {}
                         }
                     }
                 }
