@@ -34,8 +34,11 @@ pub struct Statistics {
     pub rejected: usize,
     /// Steps whose Newton iteration failed (retried with a quarter of the step).
     pub newton_failures: usize,
-    /// Newton iterations (each one residual and Jacobian of the collocation equations).
+    /// Newton iterations (each one residual of the collocation equations).
     pub newton_iterations: usize,
+    /// Fresh Jacobians factorised; the other iterations are chord iterations with a Jacobian
+    /// of an earlier iterate or step.
+    pub factorisations: usize,
     pub smallest_step: f64,
     pub largest_step: f64,
     /// The explicit stability limit zeta_perp ds^4 / A (s), ds the mean node spacing L / (P s).

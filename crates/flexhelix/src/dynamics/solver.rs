@@ -15,7 +15,13 @@ use crate::rod::nonlinear::system::Model;
 use crate::rod::nonlinear::{LoadSet, NonlinearError, Scaling, rotation};
 use std::collections::VecDeque;
 use std::ops::ControlFlow;
-use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+
+/// Largest relative change of the velocity coefficient c0 for which a Jacobian is reused.
+const JACOBIAN_C0: f64 = 0.25;
+/// Largest contraction per chord iteration before the Jacobian is refactored.
+const CHORD_THETA: f64 = 0.3;
 
 /// A failed Newton solve of one step.
 struct Failure {
@@ -65,6 +71,11 @@ pub struct Simulation {
     newton_tol: f64,
     /// Total steps tried.
     tries: usize,
+    /// The factorised Jacobian of the latest fresh linearisation (this step's or an earlier
+    /// one's) and the c0 of the velocity formula it was made with: chord Newton across steps.
+    jacobian: Mutex<Option<(f64, Linearisation)>>,
+    /// Fresh linearisations made (the rest of the Newton iterations are chord iterations).
+    factorisations: AtomicUsize,
 }
 
 impl DynamicsProblem {
@@ -184,6 +195,8 @@ impl Simulation {
             motion: None,
             newton_tol,
             tries: 0,
+            jacobian: Mutex::new(None),
+            factorisations: AtomicUsize::new(0),
             problem,
         };
         sim.probe()?;
@@ -192,7 +205,7 @@ impl Simulation {
 
     /// The statistics so far.
     pub fn statistics(&self) -> Statistics {
-        self.stats
+        Statistics { factorisations: self.factorisations.load(Ordering::Relaxed), ..self.stats }
     }
     /// Current time (s).
     pub fn time(&self) -> f64 {
@@ -332,11 +345,32 @@ impl Simulation {
             Hydro::Nonlocal(h) => Some(h.clone()),
             Hydro::Rft(_) => None,
         };
-        let max_it = if nonlocal.is_some() { 60 } else { 12 };
+        let max_it = if nonlocal.is_some() { 60 } else { 16 };
         let model = &self.model;
         let mesh = &self.mesh;
         let loads: [&dyn LocalLoad; 1] = [drag];
         let mut best = f64::INFINITY;
+        // Chord Newton: the Jacobian of an earlier iterate, of this step or of a previous step
+        // whose velocity coefficient c0 is within JACOBIAN_C0 of this one (the drag of the
+        // discrete velocity dominates the stiff part of the Jacobian), refactored when the
+        // corrections contract by less than CHORD_THETA. Nonlocal models linearise afresh at
+        // every iterate (their stand-in Jacobian is inexact anyway).
+        let mut cache = self.jacobian.lock().map(|mut g| g.take()).unwrap_or(None);
+        if nonlocal.is_some() {
+            cache = None;
+        }
+        let mut lin: Option<Linearisation> = None;
+        let mut lin_c0 = drag.c0;
+        if let Some((c0, l)) = cache
+            && (drag.c0 / c0 - 1.0).abs() <= JACOBIAN_C0
+        {
+            lin = Some(l);
+            lin_c0 = c0;
+        }
+        let mut refactor = lin.is_none();
+        let mut prev_rho: Option<f64> = None;
+        let mut before_chord: Option<State> = None;
+        let fail = |residual, iterations, error| Err(Failure { residual, iterations, error });
         for it in 0..max_it {
             let knl_si = match &nonlocal {
                 None => None,
@@ -358,33 +392,44 @@ impl Simulation {
                     match h.force_density(&view, &velocity) {
                         Ok(k) if k.len() == state.stages.len() => Some(k),
                         Ok(_) => {
-                            return Err(Failure {
-                                residual: f64::NAN,
-                                iterations: it,
-                                error: Some(NonlinearError::BadInput {
+                            return fail(
+                                f64::NAN,
+                                it,
+                                Some(NonlinearError::BadInput {
                                     name: "nonlocal force densities",
                                     value: 0.0,
                                     reason: "one value per collocation node needed",
                                 }),
-                            });
+                            );
                         }
-                        Err(e) => return Err(Failure { residual: f64::NAN, iterations: it, error: Some(e) }),
+                        Err(e) => return fail(f64::NAN, it, Some(e)),
                     }
                 }
             };
             let knl: Option<Vec<Vec3>> =
                 knl_si.as_ref().map(|k| k.iter().map(|v| v.map(|c| c / model.units.kdens)).collect());
             let extra = Extra { k_nonlocal: knl.as_deref(), loads: &loads, jacobian_at_zero_load: false };
-            let lin = match Linearisation::new(model, mesh, state, &extra) {
-                Ok(l) => l,
-                Err(e) => return Err(Failure { residual: f64::NAN, iterations: it, error: Some(e) }),
+            let fresh = refactor || lin.is_none() || nonlocal.is_some();
+            let l = match (fresh, lin.as_mut()) {
+                (false, Some(l)) => match l.refresh(model, mesh, state, &extra) {
+                    Ok(()) => l,
+                    Err(e) => return fail(f64::NAN, it, Some(e)),
+                },
+                _ => match Linearisation::new(model, mesh, state, &extra) {
+                    Ok(l) => {
+                        lin_c0 = drag.c0;
+                        self.factorisations.fetch_add(1, Ordering::Relaxed);
+                        lin.insert(l)
+                    }
+                    Err(e) => return fail(f64::NAN, it, Some(e)),
+                },
             };
-            let res = lin.residual;
+            let res = l.residual;
             if !res.is_finite() || (it > 3 && res > 1e6 * best) {
-                return Err(Failure { residual: res, iterations: it + 1, error: None });
+                return fail(res, it + 1, None);
             }
             best = best.min(res);
-            let corr = lin.solve();
+            let corr = l.solve();
             // Largest correction and size of the groups r, q, F, M over the joints.
             let mut step = [0.0f64; 4];
             let mut size = [2.0f64, 1.0, 0.0, 0.0];
@@ -401,16 +446,37 @@ impl Simulation {
                 }
             }
             if !step.iter().all(|v| v.is_finite()) {
-                return Err(Failure { residual: res, iterations: it + 1, error: None });
+                return fail(res, it + 1, None);
             }
-            lin.apply(mesh, state, &corr, 0.0);
             // Converged when the configuration (r, q) is: F and M follow from it, and their
             // corrections have a floor of roundoff in the velocities, eps L / dt.
-            if (0..2).all(|g| step[g] <= self.newton_tol * size[g]) {
-                return Ok((it + 1, knl_si, lin.turning));
+            let rho = (0..2).map(|g| step[g] / (self.newton_tol * size[g])).fold(0.0, f64::max);
+            let theta = prev_rho.map(|p| rho / p);
+            // A chord correction larger than the previous one: discard it, go back to the
+            // iterate before the last chord step and refactor there.
+            if !fresh && theta.is_some_and(|t| t >= 1.0) {
+                if let Some(back) = before_chord.take() {
+                    *state = back;
+                }
+                refactor = true;
+                prev_rho = None;
+                continue;
             }
+            before_chord = if fresh { None } else { Some(state.clone()) };
+            l.apply(mesh, state, &corr, 0.0);
+            // Stop on the correction, or on the estimated remaining error
+            // theta / (1 - theta) |correction| of a contracting iteration.
+            if rho <= 1.0 || theta.is_some_and(|t| t < 0.5 && t / (1.0 - t) * rho <= 1.0) {
+                let turning = l.turning;
+                if let (Ok(mut g), Some(l)) = (self.jacobian.lock(), lin) {
+                    *g = Some((lin_c0, l));
+                }
+                return Ok((it + 1, knl_si, turning));
+            }
+            refactor = theta.is_some_and(|t| t > CHORD_THETA);
+            prev_rho = Some(rho);
         }
-        Err(Failure { residual: best, iterations: max_it, error: None })
+        fail(best, max_it, None)
     }
 
     /// Advances to time `target`.

@@ -9,7 +9,10 @@ fn zero_load_gives_the_rest_state() {
     let rest = RestShape::helix(h);
     let rod = NonlinearRod::new(1e-24, 0.8e-24).unwrap();
     let sol = rod.solve(&rest, &LoadSet::new(), 0.0).unwrap();
-    assert!(sol.dz().abs() < 1e-20);
+    // The unloaded discrete solution is the collocation approximation of the helix: it differs
+    // from the exact rest shape by the discretisation error (measured 2.6e-14 L and 2.4e-14 rad
+    // at h |Omega0| = 1.4), far inside the stated tolerance.
+    assert!(sol.dz().abs() < 1e-12 * h.length(), "dz = {:e} L", sol.dz() / h.length());
     assert!(sol.tip_summary().rotation_angle < 1e-12);
 }
 
@@ -73,4 +76,97 @@ fn determinant_sign_and_eigenvalue_count_agree() {
     assert_eq!(counts[1].abs_diff(counts[2]), 2, "{counts:?}");
     assert_eq!(counts[4].abs_diff(counts[5]), 2, "{counts:?}");
     assert_eq!(counts[0], counts[1]);
+}
+
+/// Chord Newton (factorisations of the rest state reused, refactored on slow contraction) and
+/// full Newton (a fresh Jacobian every iteration, the reference) converge to the same discrete
+/// solution; the chord residual update equals a fresh linearisation's residual.
+#[test]
+fn chord_newton_matches_full_newton() {
+    use super::collocation::{Extra, Linearisation, State};
+    use super::loads::{Motion, RftDrag};
+    let h = Helix::with_turns(0.4e-6, 1.5e-6, 3.0, 0.01e-6).unwrap();
+    let rest = RestShape::helix(h);
+    let rod = NonlinearRod::new(2e-24, 1.6e-24).unwrap();
+    let rft = crate::Rft::slender(1e-3, &h, crate::RftLambda::Turn).unwrap();
+    let loads = LoadSet::new().with_local(RftDrag::new(rft, Motion::Flow { velocity: [0.0, 0.0, 1.0] }));
+    let setup = rod.setup(&rest, &loads);
+    let mesh = rod.initial_mesh(&setup).unwrap();
+    let extra = Extra { k_nonlocal: None, loads: &[], jacobian_at_zero_load: false };
+    let rest_state = State::rest(&setup.model, &mesh);
+    let rest_lin = Linearisation::new(&setup.model, &mesh, &rest_state, &extra).unwrap();
+    // Linear predictor to the load, then both Newton variants from it.
+    let mut pred = rest_state.clone();
+    let t = rest_lin.solve();
+    rest_lin.apply(&mesh, &mut pred, &t, 2.5e-4);
+    // The chord residual update is the residual of a fresh linearisation.
+    let mut chord_lin = rest_lin.clone();
+    chord_lin.refresh(&setup.model, &mesh, &pred, &extra).unwrap();
+    let fresh = Linearisation::new(&setup.model, &mesh, &pred, &extra).unwrap();
+    assert!((chord_lin.residual - fresh.residual).abs() <= 1e-12 * fresh.residual);
+    assert!((chord_lin.turning - fresh.turning).abs() <= 1e-12 * fresh.turning);
+    let mut full = pred.clone();
+    let mut full_its = 0;
+    for _ in 0..30 {
+        let lin = Linearisation::new(&setup.model, &mesh, &full, &extra).unwrap();
+        let c = lin.solve();
+        lin.apply(&mesh, &mut full, &c, 0.0);
+        full_its += 1;
+        if c.a.iter().fold(0.0f64, |m, v| m.max(v.abs())) < 1e-14 {
+            break;
+        }
+    }
+    let mut chord = pred.clone();
+    // The rest Jacobian is far from the loaded one: its first chord step diverges, is
+    // discarded, and the iteration refactors (before the fix it kept the divergent step).
+    let conv = match rod.newton_with(&setup, &mesh, &mut chord, None, &[], Some(rest_lin), false) {
+        Ok(c) => c,
+        Err(f) => panic!(
+            "chord Newton failed: residual {:e}, {} iterations, {:?}",
+            f.residual, f.iterations, f.error
+        ),
+    };
+    assert!(conv.factorisations < full_its, "{} factorisations, full Newton {full_its}", conv.factorisations);
+    let dz = full.joints[mesh.panels][2] - rest_state.joints[mesh.panels][2];
+    assert!(dz > 0.05, "a large deformation: {dz}");
+    let err = full
+        .joints
+        .iter()
+        .zip(&chord.joints)
+        .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+        .fold(0.0f64, f64::max);
+    assert!(err < 1e-9 * dz, "chord vs full Newton: {err:e} (dz {dz})");
+}
+
+/// SBT on the deformed shape: GMRES preconditioned by the undeformed structured solver (the
+/// fast path above `hydro::DENSE_MAX` segments) against the dense LU of the deformed matrix.
+#[test]
+fn sbt_gmres_on_the_deformed_shape_matches_the_dense_solve() {
+    use super::hydro::{DENSE_MAX, NonlocalLoad, SbtDrag};
+    use super::loads::Motion;
+    use crate::hydro::sbt::Collocation;
+    use std::sync::Arc;
+    let h = Helix::with_turns(0.6e-6, 0.5e-6, 3.5, 0.01e-6).unwrap();
+    let rest = RestShape::helix(h);
+    let rod = NonlinearRod::new(3.2e-24, 3.2e-24).unwrap();
+    let rft = crate::Rft::slender(1e-3, &h, crate::RftLambda::Turn).unwrap();
+    let n = 2 * DENSE_MAX;
+    let fast = SbtDrag::new(&rest, 1e-3, Some(n), Collocation::Point, rft).unwrap();
+    assert!(fast.rest_solver.is_some());
+    let mut dense = SbtDrag::new(&rest, 1e-3, Some(n), Collocation::Point, rft).unwrap();
+    dense.rest_solver = None;
+    let motion = Motion::Flow { velocity: [0.0, 0.0, 1.0] };
+    let solve = |d: SbtDrag, speed: f64| {
+        rod.solve(&rest, &LoadSet::new().with_nonlocal(NonlocalLoad { hydro: Arc::new(d), motion }), speed)
+            .unwrap()
+    };
+    let a = solve(fast, 1e-4);
+    let b = solve(dense, 1e-4);
+    let dz = b.dz();
+    assert!(dz > 0.01 * h.length(), "a large deformation: dz/L = {}", dz / h.length());
+    let e = crate::numerics::vec3::norm(crate::numerics::vec3::sub(
+        a.tip_summary().position,
+        b.tip_summary().position,
+    ));
+    assert!(e < 1e-9 * dz, "GMRES vs dense: tip {:e} of dz apart", e / dz);
 }
