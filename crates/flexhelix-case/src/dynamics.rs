@@ -6,7 +6,7 @@
 use crate::build::{self, problem_error};
 use crate::case::Case;
 use crate::run::{Error, Options, with_case_warnings};
-use crate::sweep::json_number;
+use crate::sweep::shortest;
 use flexhelix::ProblemError;
 use flexhelix::dynamics::{Drive, DynamicsBuilder, DynamicsError, DynamicsProblem, Snapshot, Stepping};
 use serde::Serialize;
@@ -51,7 +51,7 @@ pub fn dynamics_error(case: &Case, e: &DynamicsError) -> String {
     match e {
         DynamicsError::Invalid { name, value, allowed } if DYNAMICS_KEYS.contains(name) => {
             let unit = if matches!(*name, "tolerance" | "perturbation") { "" } else { " s" };
-            format!("dynamics.{name} = {}{unit}: allowed {allowed}", json_number(*value))
+            format!("dynamics.{name} = {}{unit}: allowed {allowed}", shortest(*value))
         }
         DynamicsError::Initial(n) => format!(
             "dynamics.initial = \"static\": the static equilibrium under the load: {}",

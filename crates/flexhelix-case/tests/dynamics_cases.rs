@@ -173,9 +173,9 @@ fn unknown_keys_and_missing_viscosity() {
 }
 
 #[test]
-fn keller_rubinow_is_refused_for_the_motion() {
+fn keller_rubinow_moves_through_the_nonlocal_seam() {
     let text = with("duration = \"1 s\"")
         .replace("[dynamics]", "[hydrodynamics]\nmodel = \"keller-rubinow\"\n\n[dynamics]");
     let c = parse_case(&text, Path::new(".")).unwrap();
-    assert_names(&dynamics::problem(&c).unwrap_err().to_string(), &["keller-rubinow"]);
+    dynamics::problem(&c).unwrap();
 }

@@ -5,7 +5,7 @@
 use super::problem::{Drive, DynamicsBuilder, Hydro};
 use crate::hydro::Model;
 use crate::problem::{LoadCase, NonlinearProblem, ProblemError};
-use crate::rod::nonlinear::SbtDrag;
+use crate::rod::nonlinear::{KrDrag, SbtDrag};
 use std::sync::Arc;
 
 impl DynamicsBuilder {
@@ -15,13 +15,13 @@ impl DynamicsBuilder {
     /// (weight, field torque of Eq. (22), end force and couple) are applied loads on the deformed
     /// shape, exactly as in [`NonlinearProblem::loads`]. The drag of the motion is the problem's
     /// model: RFT with the rest shape's coefficients (Eqs. 10-11, or the given ones), or
-    /// slender-body theory re-solved on the current shape ([`Hydro::Nonlocal`]); the spin drag is
+    /// slender-body theory (the paper's or Keller-Rubinow) re-solved on the current shape
+    /// ([`Hydro::Nonlocal`]); the spin drag is
     /// zeta_r = 4 pi mu a^2 with the problem's viscosity.
     ///
     /// # Errors
     /// [`ProblemError::MissingViscosity`] without a viscosity (every motion has a drag),
-    /// [`ProblemError::NotOnDeformedShape`] for Keller-Rubinow, and the errors of
-    /// [`NonlinearProblem::loads`] and of the slender-body model.
+    /// and the errors of [`NonlinearProblem::loads`] and of the slender-body models.
     pub fn from_problem(problem: &NonlinearProblem, duration: f64) -> Result<Self, ProblemError> {
         let eta = problem.viscosity.ok_or(ProblemError::MissingViscosity("dynamics (drag of the motion)"))?;
         let rft = problem.rft()?;
@@ -31,7 +31,11 @@ impl DynamicsBuilder {
                 Hydro::Nonlocal(Arc::new(SbtDrag::new(&problem.rest, eta, segments, collocation, rft)?))
             }
             Model::KellerRubinow { .. } => {
-                return Err(ProblemError::NotOnDeformedShape { model: "keller-rubinow" });
+                // Re-solved on the current shape like SBT (its rotlet is a spin drag of its own;
+                // the dynamics' spin drag zeta_r is the same leading-order couple).
+                let rest = crate::rod::nonlinear::kr::rest_shape(&problem.rest);
+                let kr = problem.model.kr_problem(rest, problem.rest.filament_radius(), eta)?;
+                Hydro::Nonlocal(Arc::new(KrDrag::new(&kr, rft)?))
             }
         };
         let builder = DynamicsBuilder::new(problem.rod, problem.rest, hydro, duration).viscosity(eta);
