@@ -83,21 +83,7 @@ fn user(msg: impl Into<String>) -> Error {
 
 /// The SI unit written after range values, whose factor is exactly 1 (tested).
 pub fn si_unit(d: Dimension) -> Option<&'static str> {
-    use Dimension as D;
-    Some(match d {
-        D::LENGTH => "m",
-        D::VELOCITY => "m/s",
-        D::ANGULAR_VELOCITY => "rad/s",
-        D::VISCOSITY => "Pa s",
-        D::FORCE => "N",
-        D::FORCE_PER_LENGTH => "N/m",
-        D::BENDING_STIFFNESS => "N m^2",
-        D::ELECTRIC_FIELD => "V/m",
-        D::MAGNETIC_FIELD => "T",
-        D::ELECTRIC_SUSCEPTIBILITY_PER_LENGTH => "C m/V",
-        D::MAGNETIC_SUSCEPTIBILITY_PER_LENGTH => "A m/T",
-        _ => return None,
-    })
+    Some(crate::warning::si_and_usual(d).0).filter(|u| *u != "(SI)")
 }
 
 /// The shortest decimal that reads back to the same f64: plain between 1e-4 and 1e6 (`100`,

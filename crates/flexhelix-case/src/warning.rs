@@ -56,6 +56,7 @@ pub(crate) fn si_and_usual(d: Dimension) -> (&'static str, Option<(&'static str,
         D::MAGNETIC_FIELD => ("T", Some(("mT", "millitesla"))),
         D::ELECTRIC_SUSCEPTIBILITY_PER_LENGTH => ("C m/V", None),
         D::MAGNETIC_SUSCEPTIBILITY_PER_LENGTH => ("A m/T", None),
+        D::TIME => ("s", None),
         _ => ("(SI)", None),
     }
 }

@@ -705,6 +705,11 @@ fn valid_cases(dir: &Path) -> Vec<String> {
         replace(h, load_block, "kind = \"weight\"\nforce_per_length = \"1 pN/um\"\ndirection = [1, 0, 0]"),
         format!("{h}\n[hydrodynamics]\nzeta_perp = \"2 mPa s\"\nzeta_par = \"1.5e-3 N s/m^2\"\n"),
         format!(
+            "{h}\n[dynamics]\nduration = \"1 s\"\noutput_interval = \"0.1 s\"\ntolerance = 1e-6\n\
+             initial = \"rest\"\nperturbation = 0.01\nmethod = \"bdf2\"\n"
+        ),
+        format!("{h}\n[dynamics]\nduration = \"1 s\"\ntime_step = \"1 ms\"\n"),
+        format!(
             "{h}\n[hydrodynamics]\nmodel = \"keller-rubinow\"\nends = \"cap\"\ncap_length = \"0.1 um\"\n\
              panels = 12\norder = 8\ntolerance = 1e-6\n"
         ),

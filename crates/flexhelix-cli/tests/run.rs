@@ -135,7 +135,7 @@ fn relaxation_writes_every_file_and_decays_at_the_slowest_beam_mode() {
         let vtp = std::fs::read_to_string(out.join(file)).unwrap();
         let n: usize =
             vtp.split("NumberOfPoints=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
-        let points = numbers(data_array(&vtp, "<Points>"));
+        let points = numbers(data_array(&vtp, "NumberOfComponents=\"3\""));
         assert_eq!(points.len(), 3 * n);
         let arc = numbers(data_array(&vtp, "Name=\"arc_length\""));
         assert_eq!(arc.len(), n);
@@ -258,10 +258,10 @@ fn bad_input_exits_2_naming_the_key_and_writes_nothing() {
     for (from, to, key) in [
         ("tolerance = 1e-6", "tolerance = 0.5", "dynamics.tolerance"),
         ("tolerance = 1e-6", "tolerance = 1e-6\ntime_step = \"1 ms\"", "dynamics.time_step"),
-        ("initial = \"static\"", "initial = \"moving\"", "dynamics.initial"),
+        ("\ninitial = \"static\"\n", "\ninitial = \"moving\"\n", "dynamics.initial"),
         ("output_interval = \"0.01 s\"", "output_interval = \"1 s\"", "dynamics.output_interval"),
         ("duration = \"0.3 s\"", "duration = \"0.3 m\"", "dynamics.duration"),
-        ("initial = \"static\"", "initial = \"static\"\nperturbation = 0.2", "dynamics.perturbation"),
+        ("\ninitial = \"static\"\n", "\ninitial = \"static\"\nperturbation = 0.2\n", "dynamics.perturbation"),
     ] {
         let case = dir.join("bad.toml");
         std::fs::write(&case, base.replace(from, to)).unwrap();
