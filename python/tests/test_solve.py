@@ -62,7 +62,7 @@ def test_default_samples_are_the_cli_default(cli: Any, tmp_path: Path) -> None:
 @pytest.mark.parametrize("case", CASES, ids=[c.stem for c in CASES])
 def test_load_case_round_trips(case: Path) -> None:
     d = flexhelix.load_case(case)
-    assert set(d) <= {"filament", "elasticity", "fluid", "load", "hydrodynamics"}
+    assert set(d) <= {"filament", "elasticity", "fluid", "load", "hydrodynamics", "dynamics"}
     assert d["hydrodynamics"]["model"] in ("rft", "sbt")
     assert "twist_stiffness" in d["elasticity"]
     if case in HELIX_CASES:
@@ -74,7 +74,7 @@ def test_load_case_round_trips(case: Path) -> None:
 
 def test_dict_with_unit_strings_equals_the_file() -> None:
     case = {
-        "filament": {"radius": "0.22 um", "pitch": "2.4 um", "turns": 4, "filament_radius": "0.01 um"},
+        "filament": {"radius": "0.22 um", "pitch": "-2.4 um", "turns": 4, "filament_radius": "0.01 um"},
         "elasticity": {"bending_stiffness": "1e-24 N m^2"},
         "fluid": {"viscosity": "1e-3 Pa s"},
         "load": {"kind": "rotation", "angular_velocity": "100 Hz"},

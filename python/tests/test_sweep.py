@@ -54,13 +54,16 @@ def assert_frame_is_csv(df: pd.DataFrame, rows: List[List[str]]) -> None:
 
 
 def test_sweep_equals_the_cli_results_csv(cli: Any, tmp_path: Path) -> None:
+    # With units in both: a bare number in a sweep file is warned about, a Python float is not
+    # (floats are SI by the package's convention).
+    pitches = [f"{p!r} m" for p in PITCHES]
     toml = (
-        '"filament.pitch" = [' + ", ".join(repr(p) for p in PITCHES) + "]\n"
+        '"filament.pitch" = [' + ", ".join(f'"{p}"' for p in pitches) + "]\n"
         '"filament.filament_radius" = ["10 nm", "20 nm"]\n'
         '"hydrodynamics.model" = ["rft", "sbt"]\n'
     )
     rows = cli_results(cli, tmp_path, sweep_file(tmp_path, toml))
-    df = flexhelix.sweep(BASE, GRID, progress=False)
+    df = flexhelix.sweep(BASE, {**GRID, "filament.pitch": pitches}, progress=False)
     assert_frame_is_csv(df, rows)
     assert (df["error"] == "").all()
     assert df["extension.dz"].dtype == np.float64 and df["hydrodynamics.model"].dtype == object

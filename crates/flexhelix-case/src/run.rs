@@ -40,10 +40,13 @@ pub struct Options {
     /// Every warning (the case's own, and the solver's) is an error ([`Error::Strict`]): the
     /// command line's `--strict`, Python's `strict=True`.
     pub strict: bool,
+    /// The input is a program's (Python dicts and arrays): its floats are SI by convention, so
+    /// the bare-number warnings of a hand-written case file are not given (sweeps).
+    pub si_floats: bool,
 }
 
 impl Options {
-    pub const STRICT: Options = Options { strict: true };
+    pub const STRICT: Options = Options { strict: true, si_floats: false };
 
     /// `Ok(())`, or in strict mode [`Error::Strict`] if there is any warning.
     ///

@@ -610,7 +610,12 @@ impl Sweep {
         let text = self.case_text(index)?;
         let mut c = parse_case(&text, &self.base_dir).map_err(|e| e.without_location().to_string())?;
         // The case text is generated: its line numbers mean nothing to the user.
-        c.warnings = c.warnings.into_iter().map(crate::CaseWarning::without_location).collect();
+        c.warnings = c
+            .warnings
+            .into_iter()
+            .filter(|w| !(self.options.si_floats && w.is_bare_number()))
+            .map(crate::CaseWarning::without_location)
+            .collect();
         let solved = crate::run::solve_with(&c, self.options).map_err(|e| e.to_string())?;
         flatten_report(&solved.report).map_err(|e| format!("internal error flattening the report: {e}"))
     }

@@ -195,7 +195,7 @@ A sweep file:\n  base = \"../cases/open-coil-rotation.toml\"   # relative to the
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
-    let options = flexhelix_case::Options { strict: cli.strict };
+    let options = flexhelix_case::Options { strict: cli.strict, ..Default::default() };
     match cli.command {
         Command::Solve { case, json, profile, plot, samples } => {
             let c = read_case(&case)?;

@@ -77,7 +77,9 @@ impl Sweep {
                 None,
             ));
         };
-        let sweep = compute(py, || sweep_of(base, entries, zip).map_err(|e| errors::run(e, None)))?;
+        let mut sweep = compute(py, || sweep_of(base, entries, zip).map_err(|e| errors::run(e, None)))?;
+        // Python's floats (dicts, numpy grids) are SI by the package's convention (docs/python.md).
+        sweep.options.si_floats = true;
         Ok(Sweep { sweep })
     }
 
