@@ -115,7 +115,9 @@ fn left_handed_helix_is_the_mirror_image_of_the_right_handed_one() {
 #[test]
 fn rotating_the_whole_problem_rotates_the_answer() {
     let h = coil(1.5e-6);
-    let rod = NonlinearRod::new(A, 1.3 * A).unwrap();
+    // A Newton tolerance below the default 1e-10 (at which the two solves stop 1.1e-10 apart), so
+    // that the comparison sees the symmetry of the discrete equations (8e-16 measured).
+    let rod = NonlinearRod::new(A, 1.3 * A).unwrap().with_tolerance(1e-13).unwrap();
     let (rv, tr) = ([0.4, -1.1, 2.3], [1e-6, -2e-6, 0.5e-6]);
     let q = rotation::from_rotation_vector(rv);
     let rot = |v: Vec3| rotation::rotate(q, v);
@@ -145,8 +147,8 @@ fn rotating_the_whole_problem_rotates_the_answer() {
         base.dz() / h.length(),
         b2.dz() / h.length()
     );
-    assert!(worst < 1e-10);
-    assert!((moved.dz() - base.dz()).abs() < 1e-10 * h.length());
+    assert!(worst < 1e-12);
+    assert!((moved.dz() - base.dz()).abs() < 1e-12 * h.length());
 }
 
 #[test]

@@ -8,8 +8,8 @@
 //! r(0) = r0(0), q(0) = q0(0),                   F(L) = F_end, M(L) = M_end(r(L)).
 //! ```
 //!
-//! Linearised, the stage corrections are dY = Z dy_k + z_G + z_lambda dlambda (one LU of the
-//! 13s x 13s stage matrix per panel) and the panel maps dy_k+1 = Phi_k dy_k + c_k +
+//! Linearised, the stage corrections are dY = Z dy_k + z_G + z_lambda dlambda (one
+//! factorisation of the 13s x 13s stage matrix per panel, by its block structure: `stage`) and the panel maps dy_k+1 = Phi_k dy_k + c_k +
 //! c_lambda dlambda, with Phi = I + Sum_i d_i (Z_i - I), d = A^-T b. The maps and the end
 //! conditions form a banded system of 13 (P + 1) unknowns, solved by banded LU with partial
 //! pivoting (stable for the exponential modes of a tensed rod, unlike single shooting).
@@ -17,9 +17,10 @@
 
 use super::NonlinearError;
 use super::gauss::{Tableau, basis};
-use super::linalg::{Banded, SmallLu, dense_lu, dense_solve};
+use super::linalg::{Banded, dense_lu, dense_solve};
 use super::loads::LocalLoad;
 use super::rotation;
+use super::stage::StageLu;
 use super::system::{Jac, Model, NY, Y};
 use crate::numerics::vec3::{Vec3, norm};
 use rayon::prelude::*;
@@ -200,10 +201,11 @@ impl State {
 /// One panel's condensed linearisation.
 #[derive(Debug, Clone)]
 struct PanelLin {
-    /// M^-1 [E | -G | h (A x I) f_lambda], (13 s) x 15 row-major.
+    /// M^-1 [E | -G | h (A x I) f_lambda] in the reduced form of `StageLu::reduce`, (13 s) x 15
+    /// row-major.
     x: Vec<f64>,
-    /// LU of the stage matrix and its pivots (for the chord residual update; shared by clones).
-    lu: std::sync::Arc<SmallLu>,
+    /// The factored stage matrix (for the chord residual update; shared by clones).
+    lu: std::sync::Arc<StageLu>,
     phi: Jac,
     c: Y,
     clam: Y,
@@ -382,23 +384,21 @@ impl Linearisation {
     /// Applies dy = a + b dlambda to the joints and the matching stage corrections.
     pub fn apply(&self, mesh: &Mesh, state: &mut State, corr: &Correction, dlambda: f64) {
         let s = mesh.stages();
-        let n = NY * s;
-        for k in 0..mesh.panels {
-            let pl = &self.panels[k];
+        state.stages.par_chunks_mut(s).zip(&self.panels).enumerate().for_each(|(k, (stages, pl))| {
             let dyk: Vec<f64> = (0..NY).map(|c| corr.a[NY * k + c] + corr.b[NY * k + c] * dlambda).collect();
-            for i in 0..s {
-                let st = &mut state.stages[k * s + i];
-                for a in 0..NY {
-                    let r = &pl.x[(NY * i + a) * 15..(NY * i + a + 1) * 15];
-                    let mut v = r[13] + r[14] * dlambda;
-                    for c in 0..NY {
-                        v += r[c] * dyk[c];
-                    }
-                    st[a] += v;
+            // The reduced stage correction, then the full one.
+            let mut v: Vec<f64> = pl
+                .x
+                .chunks_exact(15)
+                .map(|r| r[13] + r[14] * dlambda + r[..NY].iter().zip(&dyk).map(|(x, y)| x * y).sum::<f64>())
+                .collect();
+            pl.lu.expand(&mut v, 1);
+            for (st, dv) in stages.iter_mut().zip(v.chunks_exact(NY)) {
+                for (y, d) in st.iter_mut().zip(dv) {
+                    *y += d;
                 }
             }
-            debug_assert_eq!(pl.x.len(), n * 15);
-        }
+        });
         for (k, y) in state.joints.iter_mut().enumerate() {
             for c in 0..NY {
                 y[c] += corr.a[NY * k + c] + corr.b[NY * k + c] * dlambda;
@@ -566,20 +566,12 @@ fn refresh_panel(
     let (fs, _, _, rate) = stage_values(model, mesh, state, k, extra, false)?;
     let (g, hres, residual) = panel_residuals(mesh, state, k, &fs);
     let mut z: Vec<f64> = g.iter().map(|v| -v).collect();
-    pl.lu.solve(&mut z, 1);
-    let mut c = [0.0; NY];
-    for a in 0..NY {
-        c[a] = -hres[a];
+    pl.lu.reduce(&mut z, 1);
+    let sum = pl.lu.weighted_sum(&mesh.d, &z, 1);
+    for (row, zr) in z.iter().enumerate() {
+        pl.x[row * 15 + 13] = *zr;
     }
-    for i in 0..s {
-        let di = mesh.d[i];
-        for a in 0..NY {
-            let row = NY * i + a;
-            pl.x[row * 15 + 13] = z[row];
-            c[a] += di * (z[row] + g[row]);
-        }
-    }
-    pl.c = c;
+    pl.c = std::array::from_fn(|a| sum[a] - hres[a] + (0..s).map(|i| mesh.d[i] * g[NY * i + a]).sum::<f64>());
     pl.residual = residual;
     pl.rate = rate;
     Ok(())
@@ -600,22 +592,6 @@ fn panel(
     let (fs, js, fl, rate) = stage_values(model, mesh, state, k, extra, true)?;
     let n = NY * s;
     let (g, hres, residual) = panel_residuals(mesh, state, k, &fs);
-    // Stage matrix M = I - h (A x I) blockdiag(J_j).
-    let mut m = vec![0.0; n * n];
-    for i in 0..s {
-        for j in 0..s {
-            let f = -h * tab.a[i][j];
-            for a in 0..NY {
-                let row = &mut m[(NY * i + a) * n + NY * j..(NY * i + a) * n + NY * j + NY];
-                for (x, v) in row.iter_mut().zip(&js[j][a]) {
-                    *x = f * v;
-                }
-            }
-        }
-        for a in 0..NY {
-            m[(NY * i + a) * n + NY * i + a] += 1.0;
-        }
-    }
     let mut x = vec![0.0; n * 15];
     for i in 0..s {
         for a in 0..NY {
@@ -625,25 +601,23 @@ fn panel(
             r[14] = (0..s).map(|j| h * tab.a[i][j] * fl[j][a]).sum();
         }
     }
-    let (lu, sign) = SmallLu::factor(&m, n).ok_or(NonlinearError::SingularJacobian { lambda })?;
-    lu.solve(&mut x, 15);
+    // Stage matrix M = I - h (A x I) blockdiag(J_j), factored by its block structure.
+    let (lu, sign) =
+        StageLu::factor(&js, &tab.a, h, &mesh.d).ok_or(NonlinearError::SingularJacobian { lambda })?;
+    // x holds the reduced stage solutions M^-1 [E | -G | h (A x I) f_lambda] (`StageLu::reduce`).
+    lu.reduce(&mut x, 15);
+    let sum = lu.weighted_sum(&mesh.d, &x, 15);
     // Phi = I + Sum d_i (Z_i - I), c = -H + Sum d_i (zG_i + G_i), c_lambda = Sum d_i zl_i.
     let dsum: f64 = mesh.d.iter().sum();
     let mut phi = [[0.0; NY]; NY];
     let mut c = [0.0; NY];
     let mut clam = [0.0; NY];
     for a in 0..NY {
-        phi[a][a] = 1.0 - dsum;
-        c[a] = -hres[a];
-        for i in 0..s {
-            let di = mesh.d[i];
-            let r = &x[(NY * i + a) * 15..(NY * i + a + 1) * 15];
-            for cc in 0..NY {
-                phi[a][cc] += di * r[cc];
-            }
-            c[a] += di * (r[13] + g[NY * i + a]);
-            clam[a] += di * r[14];
-        }
+        let r = &sum[a * 15..(a + 1) * 15];
+        phi[a][..NY].copy_from_slice(&r[..NY]);
+        phi[a][a] += 1.0 - dsum;
+        c[a] = r[13] - hres[a] + (0..s).map(|i| mesh.d[i] * g[NY * i + a]).sum::<f64>();
+        clam[a] = r[14];
     }
     Ok(PanelLin { x, lu: std::sync::Arc::new(lu), phi, c, clam, sign, residual, rate })
 }

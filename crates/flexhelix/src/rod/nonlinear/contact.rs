@@ -5,6 +5,7 @@ use super::NonlinearError;
 use super::gauss::basis;
 use super::solution::NonlinearSolution;
 use crate::numerics::vec3::{Vec3, norm, scale, sub};
+use rayon::prelude::*;
 
 /// Checks `sol` on points spaced at most a/2 along s (a sampled gap can exceed the true one
 /// by at most a/4 for a straight-ish centreline): m equally spaced points per panel, so that
@@ -18,20 +19,30 @@ pub fn check(sol: &NonlinearSolution) -> Result<(), NonlinearError> {
     let t = mesh.panel_nodes();
     let weights: Vec<Vec<f64>> = (0..m).map(|j| basis(&t, j as f64 / m as f64)).collect();
     let n = mesh.panels * m + 1;
+    let per_panel: Vec<Vec<(f64, Vec3)>> = (0..mesh.panels)
+        .into_par_iter()
+        .map(|k| {
+            let v = sol.state.panel_points(mesh, k);
+            weights
+                .iter()
+                .enumerate()
+                .map(|(j, w)| {
+                    let mut x = [0.0; 3];
+                    for (wi, yi) in w.iter().zip(&v) {
+                        for c in 0..3 {
+                            x[c] += wi * yi[c];
+                        }
+                    }
+                    ((k as f64 + j as f64 / m as f64) * mesh.h * lu, scale(lu, x))
+                })
+                .collect()
+        })
+        .collect();
     let mut s = Vec::with_capacity(n);
     let mut p = Vec::with_capacity(n);
-    for k in 0..mesh.panels {
-        let v = sol.state.panel_points(mesh, k);
-        for (j, w) in weights.iter().enumerate() {
-            let mut x = [0.0; 3];
-            for (wi, yi) in w.iter().zip(&v) {
-                for c in 0..3 {
-                    x[c] += wi * yi[c];
-                }
-            }
-            s.push((k as f64 + j as f64 / m as f64) * mesh.h * lu);
-            p.push(scale(lu, x));
-        }
+    for (si, pi) in per_panel.into_iter().flatten() {
+        s.push(si);
+        p.push(pi);
     }
     let end = sol.state.joints[mesh.panels];
     s.push(sol.length());
@@ -81,15 +92,16 @@ pub(crate) fn closest_violation(s: &[f64], p: &[Vec3], a: f64) -> Option<(usize,
     let key = |x: Vec3| -> [i64; 3] { x.map(|c| (c / cell).floor() as i64) };
     let mut order: Vec<([i64; 3], usize)> = chunks.iter().enumerate().map(|(i, c)| (key(c.0), i)).collect();
     order.sort_unstable();
-    let mut best: Option<(usize, usize, f64)> = None;
-    let mut search = |c: usize, d: usize| {
+    // The closest violating pair of chunks c and d (d >= c).
+    let search = |c: usize, d: usize| -> Option<(usize, usize, f64)> {
         let (cc, rc, sminc, smaxc, c0, c1) = chunks[c];
         let (cd, rd, smind, smaxd, d0, d1) = chunks[d];
         if norm(sub(cc, cd)) >= rc + rd + 2.0 * a
             || (smaxd - sminc).abs().max((smaxc - smind).abs()) <= 3.0 * a
         {
-            return;
+            return None;
         }
+        let mut best: Option<(usize, usize, f64)> = None;
         for i in c0..c1 {
             let j0 = if c == d { i + 1 } else { d0 };
             for j in j0..d1 {
@@ -102,26 +114,36 @@ pub(crate) fn closest_violation(s: &[f64], p: &[Vec3], a: f64) -> Option<(usize,
                 }
             }
         }
+        best
     };
-    for (c, chunk) in chunks.iter().enumerate() {
-        let k = key(chunk.0);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                let lo = [k[0] + dx, k[1] + dy, k[2] - 1];
-                let hi = [k[0] + dx, k[1] + dy, k[2] + 1];
-                let start = order.partition_point(|q| q.0 < lo);
-                for &(kd, d) in &order[start..] {
-                    if kd > hi {
-                        break;
-                    }
-                    if d >= c {
-                        search(c, d);
+    let closer = |x: (usize, usize, f64), y: (usize, usize, f64)| {
+        if (y.2, y.0, y.1) < (x.2, x.0, x.1) { y } else { x }
+    };
+    (0..chunks.len())
+        .into_par_iter()
+        .filter_map(|c| {
+            let k = key(chunks[c].0);
+            let mut best: Option<(usize, usize, f64)> = None;
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    let lo = [k[0] + dx, k[1] + dy, k[2] - 1];
+                    let hi = [k[0] + dx, k[1] + dy, k[2] + 1];
+                    let start = order.partition_point(|q| q.0 < lo);
+                    for &(kd, d) in &order[start..] {
+                        if kd > hi {
+                            break;
+                        }
+                        if d >= c
+                            && let Some(v) = search(c, d)
+                        {
+                            best = Some(best.map_or(v, |b| closer(b, v)));
+                        }
                     }
                 }
             }
-        }
-    }
-    best
+            best
+        })
+        .reduce_with(closer)
 }
 
 #[cfg(test)]

@@ -46,8 +46,33 @@ pub(crate) fn dense_lu(a: &mut [f64], n: usize, piv: &mut [usize]) -> Option<f64
     Some(sign)
 }
 
+/// Evaluates `$e` with `$m` bound to a literal when it is one of the column counts of the
+/// collocation's stage solves (1 and 15), so that the `#[inline(always)]` loops it calls are
+/// specialised to them.
+macro_rules! with_columns {
+    ($m:ident => $e:expr) => {
+        match $m {
+            1 => {
+                let $m = 1;
+                $e
+            }
+            15 => {
+                let $m = 15;
+                $e
+            }
+            _ => $e,
+        }
+    };
+}
+pub(crate) use with_columns;
+
 /// Solves A X = B in place for the LU of [`dense_lu`]; B is n x m row-major.
 pub(crate) fn dense_solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], m: usize) {
+    with_columns!(m => dense_solve_in(lu, n, piv, b, m))
+}
+
+#[inline(always)]
+fn dense_solve_in(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], m: usize) {
     for k in 0..n {
         if piv[k] != k {
             for j in 0..m {
@@ -84,109 +109,6 @@ pub(crate) fn dense_solve(lu: &[f64], n: usize, piv: &[usize], b: &mut [f64], m:
         for x in bi.iter_mut() {
             *x *= inv;
         }
-    }
-}
-
-/// LU with partial pivoting of a small dense matrix by faer (blocked, SIMD kernels chosen at
-/// run time): the stage matrices of the collocation. Same results as [`dense_lu`] and
-/// [`dense_solve`] to rounding (tested).
-#[derive(Debug, Clone)]
-pub(crate) struct SmallLu {
-    lu: faer::Mat<f64>,
-    fwd: Vec<usize>,
-    inv: Vec<usize>,
-}
-
-impl SmallLu {
-    /// Factors the n x n row-major `a`; with the sign of det(A), or None when a pivot is zero
-    /// or not finite.
-    pub fn factor(a: &[f64], n: usize) -> Option<(Self, f64)> {
-        use faer::dyn_stack::{MemBuffer, MemStack};
-        use faer::linalg::lu::partial_pivoting::factor;
-        let mut lu = faer::Mat::<f64>::from_fn(n, n, |i, j| a[i * n + j]);
-        let mut fwd = vec![0usize; n];
-        let mut inv = vec![0usize; n];
-        let par = faer::Par::Seq;
-        let mut buf =
-            MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()));
-        let (info, _) = factor::lu_in_place(
-            lu.as_mut(),
-            &mut fwd,
-            &mut inv,
-            par,
-            MemStack::new(&mut buf),
-            Default::default(),
-        );
-        let mut sign = if info.transposition_count % 2 == 0 { 1.0 } else { -1.0 };
-        for i in 0..n {
-            let d = lu[(i, i)];
-            if !(d.is_finite() && d != 0.0) {
-                return None;
-            }
-            if d < 0.0 {
-                sign = -sign;
-            }
-        }
-        Some((SmallLu { lu, fwd, inv }, sign))
-    }
-
-    /// Solves A X = B in place; B is n x m row-major.
-    pub fn solve(&self, b: &mut [f64], m: usize) {
-        if m == 1 {
-            return self.solve_vector(b);
-        }
-        use faer::dyn_stack::{MemBuffer, MemStack};
-        use faer::linalg::lu::partial_pivoting::solve;
-        let n = self.lu.nrows();
-        let mut rhs = faer::Mat::<f64>::from_fn(n, m, |i, j| b[i * m + j]);
-        let perm = faer::perm::PermRef::new_checked(&self.fwd, &self.inv, n);
-        let par = faer::Par::Seq;
-        let mut buf = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(n, m, par));
-        let lu = self.lu.as_ref();
-        solve::solve_in_place_with_conj(
-            lu,
-            lu,
-            perm,
-            faer::Conj::No,
-            rhs.as_mut(),
-            par,
-            MemStack::new(&mut buf),
-        );
-        for i in 0..n {
-            for j in 0..m {
-                b[i * m + j] = rhs[(i, j)];
-            }
-        }
-    }
-}
-
-impl SmallLu {
-    /// One right-hand side (the chord iterations' stage solve): P b, then the unit lower and the
-    /// upper triangle by columns of the column-major factors (contiguous axpys), without the
-    /// copies and the scratch of the general solve.
-    fn solve_vector(&self, b: &mut [f64]) {
-        let n = self.lu.nrows();
-        let mut x: Vec<f64> = self.fwd.iter().map(|&i| b[i]).collect();
-        for k in 0..n {
-            let xk = x[k];
-            if xk != 0.0 {
-                let col = &self.lu.col_as_slice(k)[k + 1..];
-                for (xi, l) in x[k + 1..].iter_mut().zip(col) {
-                    *xi -= l * xk;
-                }
-            }
-        }
-        for k in (0..n).rev() {
-            let col = self.lu.col_as_slice(k);
-            let xk = x[k] / col[k];
-            x[k] = xk;
-            if xk != 0.0 {
-                for (xi, u) in x[..k].iter_mut().zip(&col[..k]) {
-                    *xi -= u * xk;
-                }
-            }
-        }
-        b.copy_from_slice(&x);
     }
 }
 
@@ -256,16 +178,19 @@ impl Banded {
                 sign = -sign;
             }
             let inv = 1.0 / d;
-            for ii in 1..=km {
-                self.ab[col + ii] *= inv;
+            // The multipliers, copied so that the column updates below are plain axpys.
+            let mut l = [0.0; 64];
+            let l = if km <= 64 { &mut l[..km] } else { &mut vec![0.0; km][..] };
+            for (li, a) in l.iter_mut().zip(&mut self.ab[col + 1..=col + km]) {
+                *a *= inv;
+                *li = *a;
             }
             for c in j + 1..=ju {
                 let base = c * ld + kv + j - c;
                 let u = self.ab[base];
                 if u != 0.0 {
-                    for ii in 1..=km {
-                        let l = self.ab[col + ii];
-                        self.ab[base + ii] -= l * u;
+                    for (a, li) in self.ab[base + 1..=base + km].iter_mut().zip(&*l) {
+                        *a -= li * u;
                     }
                 }
             }
@@ -285,8 +210,9 @@ impl Banded {
             let km = kl.min(n - 1 - j);
             let bj = b[j];
             if bj != 0.0 {
-                for ii in 1..=km {
-                    b[j + ii] -= self.ab[j * ld + kv + ii] * bj;
+                let col = &self.ab[j * ld + kv + 1..=j * ld + kv + km];
+                for (x, l) in b[j + 1..=j + km].iter_mut().zip(col) {
+                    *x -= l * bj;
                 }
             }
         }
@@ -294,8 +220,9 @@ impl Banded {
             b[j] /= self.ab[j * ld + kv];
             let bj = b[j];
             let top = j.saturating_sub(kv);
-            for i in top..j {
-                b[i] -= self.ab[j * ld + kv + i - j] * bj;
+            let col = &self.ab[j * ld + kv + top - j..j * ld + kv];
+            for (x, u) in b[top..j].iter_mut().zip(col) {
+                *x -= u * bj;
             }
         }
     }
@@ -362,35 +289,6 @@ mod tests {
         let mut m = vec![0.0, 1.0, 1.0, 0.0];
         assert_eq!(dense_lu(&mut m, 2, &mut [0; 2]), Some(-1.0));
         assert!(sign.abs() == 1.0);
-    }
-
-    #[test]
-    fn small_lu_matches_dense_lu() {
-        let mut seed = 11;
-        let n = 26;
-        let a: Vec<f64> = (0..n * n).map(|_| lcg(&mut seed)).collect();
-        let b: Vec<f64> = (0..n * 3).map(|_| lcg(&mut seed)).collect();
-        let mut lu = a.clone();
-        let mut piv = vec![0; n];
-        let sign = dense_lu(&mut lu, n, &mut piv).unwrap();
-        let mut x = b.clone();
-        dense_solve(&lu, n, &piv, &mut x, 3);
-        let (f, fsign) = SmallLu::factor(&a, n).unwrap();
-        let mut y = b.clone();
-        f.solve(&mut y, 3);
-        assert_eq!(sign, fsign);
-        for i in 0..3 * n {
-            assert!((x[i] - y[i]).abs() < 1e-10 * (1.0 + x[i].abs()), "{i}: {} vs {}", x[i], y[i]);
-        }
-        // One right-hand side takes the vector path.
-        let mut x1: Vec<f64> = (0..n).map(|i| b[3 * i]).collect();
-        let mut y1 = x1.clone();
-        dense_solve(&lu, n, &piv, &mut x1, 1);
-        f.solve(&mut y1, 1);
-        for i in 0..n {
-            assert!((x1[i] - y1[i]).abs() < 1e-10 * (1.0 + x1[i].abs()), "{i}: {} vs {}", x1[i], y1[i]);
-        }
-        assert!(SmallLu::factor(&[1.0, 2.0, 2.0, 4.0], 2).is_none());
     }
 
     #[test]

@@ -34,6 +34,7 @@ pub mod rest;
 pub mod rotation;
 pub mod solution;
 pub mod solver;
+mod stage;
 pub(crate) mod system;
 
 pub use collocation::Discretisation;

@@ -442,8 +442,11 @@ impl NonlinearRod {
                     }
                 }
                 let jacobian = if on_mesh { Some(conv.lin.clone()) } else { None };
-                let last = lam_try == target;
-                match self.newton_with(&setup, &mesh, &mut trial, None, &[], jacobian, last) {
+                // With local loads the last step ends on a chord iterate: the residual is
+                // refreshed at the solution below, and the critical-point count is confirmed
+                // with a fresh Jacobian only when it changed.
+                let exact = lam_try == target && setup.loads.nonlocal.is_some();
+                match self.newton_with(&setup, &mesh, &mut trial, None, &[], jacobian, exact) {
                     Ok(c) => {
                         total_it += c.iterations;
                         steps += 1;
@@ -467,6 +470,10 @@ impl NonlinearRod {
                     }
                 }
             }
+            if setup.loads.nonlocal.is_none() {
+                let extra = Extra { k_nonlocal: None, loads: &[], jacobian_at_zero_load: false };
+                conv.lin.refresh(&setup.model, &mesh, &state, &extra)?;
+            }
             // Discretisation check on the deformed rod.
             let d = &self.discretisation;
             if conv.lin.turning > 1.25 * d.max_turning && remeshes < 4 {
@@ -481,7 +488,12 @@ impl NonlinearRod {
                 }
             }
             let mut warnings = Vec::new();
-            let end_count = conv.lin.shooting_count()?.0;
+            let mut end_count = conv.lin.shooting_count()?.0;
+            if end_count != start_count && setup.loads.nonlocal.is_none() {
+                // The chord Jacobian is from an earlier iterate: count at the solution itself.
+                let extra = Extra { k_nonlocal: None, loads: &[], jacobian_at_zero_load: false };
+                end_count = Linearisation::new(&setup.model, &mesh, &state, &extra)?.shooting_count()?.0;
+            }
             if end_count != start_count {
                 warnings.push(NonlinearWarning::PassedCriticalPoint { start_count, end_count });
             }
