@@ -25,8 +25,8 @@ GridValues = Union["npt.ArrayLike", Mapping[str, Any]]
 __all__ = ["sweep"]
 
 Row = Tuple[int, List[str], List[Tuple[str, str]], str]
-# What a worker needs to rebuild the sweep: (base, [(key, values)], zip, base_dir).
-Spec = Tuple[Any, List[Tuple[str, Any]], bool, str]
+# What a worker needs to rebuild the sweep: (base, [(key, values)], zip, base_dir, strict).
+Spec = Tuple[Any, List[Tuple[str, Any]], bool, str, bool]
 
 # A number as serde_json writes it (the report's numbers) or a plain decimal (swept values).
 _NUMBER = re.compile(r"-?(?:0|[1-9][0-9]*)(?:\.[0-9]+)?(?:[eE][+-]?[0-9]+)?\Z")
@@ -50,7 +50,7 @@ def _plain(values: Any, key: str) -> Any:
         return [values]
 
 
-def _spec(case: Case, grid: Mapping[str, Any], zip: bool) -> Spec:
+def _spec(case: Case, grid: Mapping[str, Any], zip: bool, strict: bool) -> Spec:
     if not isinstance(grid, Mapping) or not grid:
         raise CaseError(
             "grid: expected a dict from dotted case keys to lists of values, e.g. "
@@ -65,12 +65,12 @@ def _spec(case: Case, grid: Mapping[str, Any], zip: bool) -> Spec:
     base = _case_arg(case)
     if isinstance(base, str):
         base = os.path.abspath(base)
-    return (base, entries, bool(zip), os.getcwd())
+    return (base, entries, bool(zip), os.getcwd(), bool(strict))
 
 
 def _build(spec: Spec) -> _core.Sweep:
-    base, entries, zip, base_dir = spec
-    return _core.Sweep(base, entries, zip, base_dir)
+    base, entries, zip, base_dir, strict = spec
+    return _core.Sweep(base, entries, zip, base_dir, strict)
 
 
 def _run_chunk(indices: List[int], spec: Spec) -> List[Row]:
@@ -127,6 +127,7 @@ def sweep(
     zip: bool = False,
     progress: bool = True,
     client: Optional[Any] = None,
+    strict: bool = False,
 ) -> "pandas.DataFrame":
     """Solves ``case`` over a grid of values: ``flexhelix sweep`` without the files.
 
@@ -142,8 +143,12 @@ def sweep(
     With ``client`` (a ``dask.distributed.Client``) the cases are mapped over the cluster in
     chunks and gathered in order: the same DataFrame. The workers need flexhelix installed
     and the case files at the same paths. ``progress`` writes a progress line to stderr.
+
+    ``strict=True`` is the CLI's ``flexhelix --strict sweep``: a case with a warning fails, its
+    ``error`` cell holding ``strict mode: ...``; the sweep goes on and the DataFrame is returned
+    (the CLI writes the same results.csv and exits 2).
     """
-    spec = _spec(case, grid, zip)
+    spec = _spec(case, grid, zip, strict)
     sw = _build(spec)
     n = sw.cases()
     bar = _Progress(n, progress)

@@ -23,7 +23,9 @@ def test_run_equals_the_cli_csv_bit_for_bit(cli: Any, tmp_path: Path) -> None:
     assert list(traj.frame.columns) == COLUMNS
     out = tmp_path / "relax"
     cli("run", str(RELAXATION), "--out", str(out), "--quiet")
-    csv = pd.read_csv(out / "trajectory.csv", float_precision="round_trip")
+    # Parsed by Python's float (correctly rounded), not pandas' fast parser, whose
+    # float_precision="round_trip" option is deprecated.
+    csv = pd.read_csv(out / "trajectory.csv", dtype=str).apply(lambda col: col.map(float))
     assert list(csv.columns) == COLUMNS
     assert len(csv) == len(traj.frame) == 31
     # Exact equality: the CSV holds shortest round-trip digits of the same f64 values.

@@ -20,6 +20,7 @@ GRID: Dict[str, Any] = {
     "filament.filament_radius": ["10 nm", "20 nm"],
     "hydrodynamics.model": ["rft", "sbt"],
 }
+STRICT_GRID: Dict[str, Any] = {"elasticity.bending_stiffness": ["1e-20 N m^2", "1e-24 N m^2"]}
 
 
 def sweep_file(tmp_path: Path, grid_toml: str, zip: bool = False) -> Path:
@@ -86,6 +87,21 @@ def test_ranges_zip_and_failed_cases_equal_the_cli(cli: Any, tmp_path: Path) -> 
     assert df["error"].iloc[0] == "" and "filament.turns" in df["error"].iloc[2]
 
 
+def test_strict_fails_the_cases_that_warn_as_the_cli_does(cli: Any, tmp_path: Path) -> None:
+    # At A = 1e-24 N m^2 the linear theory warns (deflection not small); at 1e-20 it does not.
+    toml = '"elasticity.bending_stiffness" = ["1e-20 N m^2", "1e-24 N m^2"]\n'
+    out = tmp_path / "out"
+    r = cli("--strict", "sweep", str(sweep_file(tmp_path, toml)), "--out", str(out), "--quiet", check=False)
+    assert r.returncode == 2, r.stderr
+    rows = float_cells((out / "results.csv").read_text())
+    grid = {"elasticity.bending_stiffness": ["1e-20 N m^2", "1e-24 N m^2"]}
+    df = flexhelix.sweep(BASE, grid, progress=False, strict=True)
+    assert_frame_is_csv(df, rows)
+    assert df["error"].iloc[0] == "" and df["error"].iloc[1].startswith("strict mode:")
+    lenient = flexhelix.sweep(BASE, grid, progress=False)
+    assert (lenient["error"] == "").all() and lenient["warnings"].iloc[1] != ""
+
+
 def test_dict_base_equals_file_base() -> None:
     grid = {"filament.pitch": ["1 um", "2 um", "3 um"]}
     a = flexhelix.sweep(BASE, grid, progress=False)
@@ -116,5 +132,11 @@ def test_dask_local_cluster_sweep_equals_the_local_one() -> None:
         with distributed.Client(cluster) as client:
             remote = flexhelix.sweep(BASE, GRID, progress=False, client=client)
             from_dict = flexhelix.sweep(flexhelix.load_case(BASE), GRID, progress=False, client=client)
+            strict = flexhelix.sweep(BASE, STRICT_GRID, progress=False, client=client, strict=True)
     pd.testing.assert_frame_equal(remote, local, check_exact=True)
     pd.testing.assert_frame_equal(from_dict, local, check_exact=True)
+    # The workers rebuild the sweep with strict mode.
+    pd.testing.assert_frame_equal(
+        strict, flexhelix.sweep(BASE, STRICT_GRID, progress=False, strict=True), check_exact=True
+    )
+    assert strict["error"].iloc[1].startswith("strict mode:")

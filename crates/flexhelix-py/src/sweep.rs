@@ -41,15 +41,17 @@ fn read_base(path: PathBuf) -> PyResult<SweepBase> {
 #[pymethods]
 impl Sweep {
     /// `base`: a case path or dict; `grid`: (dotted key, values) pairs in loop order;
-    /// `base_dir`: where a dict's relative paths point (default: the current directory).
+    /// `base_dir`: where a dict's relative paths point (default: the current directory);
+    /// `strict`: a case with a warning fails (the CLI's `--strict sweep`).
     #[new]
-    #[pyo3(signature = (base, grid, zip, base_dir=None))]
+    #[pyo3(signature = (base, grid, zip, base_dir=None, strict=false))]
     fn new(
         py: Python<'_>,
         base: &Bound<'_, PyAny>,
         grid: Vec<(String, Bound<'_, PyAny>)>,
         zip: bool,
         base_dir: Option<PathBuf>,
+        strict: bool,
     ) -> PyResult<Self> {
         let mut entries = Vec::new();
         for (key, values) in &grid {
@@ -80,6 +82,7 @@ impl Sweep {
         let mut sweep = compute(py, || sweep_of(base, entries, zip).map_err(|e| errors::run(e, None)))?;
         // Python's floats (dicts, numpy grids) are SI by the package's convention (docs/python.md).
         sweep.options.si_floats = true;
+        sweep.options.strict = strict;
         Ok(Sweep { sweep })
     }
 
