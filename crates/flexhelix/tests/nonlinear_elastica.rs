@@ -90,3 +90,24 @@ fn post_buckled_tip_angles_match_the_elliptic_integral_solution() {
         assert!((tip.rotation_angle - exact).abs() < 1e-9);
     }
 }
+
+/// `solve` along the straight branch past the Euler load ends on the unstable straight column:
+/// the critical-point count at the solution (the double eigenvalue crossed) differs from the rest
+/// state's, so the solution carries `PassedCriticalPoint`; below the Euler load it does not.
+#[test]
+fn solve_past_the_euler_load_warns_that_it_passed_a_critical_point() {
+    use flexhelix::rod::nonlinear::NonlinearWarning;
+    let rest = RestShape::straight(L, 0.05e-6).unwrap();
+    let rod = NonlinearRod::new(A, 0.7 * A).unwrap();
+    let loads = LoadSet::new().with_end(EndLoad::tip_force([0.0, 0.0, -1.0]));
+    let below = rod.solve(&rest, &loads, 0.9 * euler()).unwrap();
+    assert!(below.warnings().is_empty(), "{:?}", below.warnings());
+    let above = rod.solve(&rest, &loads, 1.2 * euler()).unwrap();
+    assert!(above.dz().abs() < 1e-12 * L, "the straight branch: dz = {}", above.dz());
+    assert_eq!(
+        above.warnings(),
+        &[NonlinearWarning::PassedCriticalPoint { start_count: 0, end_count: 2 }],
+        "{:?}",
+        above.warnings()
+    );
+}

@@ -9,8 +9,9 @@
 //! ```
 //!
 //! Linearised, the stage corrections are dY = Z dy_k + z_G + z_lambda dlambda (one
-//! factorisation of the 13s x 13s stage matrix per panel, by its block structure: `stage`) and the panel maps dy_k+1 = Phi_k dy_k + c_k +
-//! c_lambda dlambda, with Phi = I + Sum_i d_i (Z_i - I), d = A^-T b. The maps and the end
+//! factorisation of the 13s x 13s stage matrix per panel, by its block structure: `stage`) and
+//! the panel maps dy_k+1 = Phi_k dy_k + c_k + c_lambda dlambda, with Phi = I + Sum_i d_i (Z_i - I),
+//! d = A^-T b. The maps and the end
 //! conditions form a banded system of 13 (P + 1) unknowns, solved by banded LU with partial
 //! pivoting (stable for the exponential modes of a tensed rod, unlike single shooting).
 //! det(Jacobian) = det(banded) Prod_k det(stage matrix_k).

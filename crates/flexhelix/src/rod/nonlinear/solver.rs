@@ -443,8 +443,8 @@ impl NonlinearRod {
                 }
                 let jacobian = if on_mesh { Some(conv.lin.clone()) } else { None };
                 // With local loads the last step ends on a chord iterate: the residual is
-                // refreshed at the solution below, and the critical-point count is confirmed
-                // with a fresh Jacobian only when it changed.
+                // refreshed at the solution below, and the critical-point count is taken there
+                // with a fresh Jacobian when it changed or the step made no fresh one.
                 let exact = lam_try == target && setup.loads.nonlocal.is_some();
                 match self.newton_with(&setup, &mesh, &mut trial, None, &[], jacobian, exact) {
                     Ok(c) => {
@@ -470,9 +470,10 @@ impl NonlinearRod {
                     }
                 }
             }
-            if setup.loads.nonlocal.is_none() {
-                let extra = Extra { k_nonlocal: None, loads: &[], jacobian_at_zero_load: false };
-                conv.lin.refresh(&setup.model, &mesh, &state, &extra)?;
+            let local = setup.loads.nonlocal.is_none();
+            let no_extra = Extra { k_nonlocal: None, loads: &[], jacobian_at_zero_load: false };
+            if local {
+                conv.lin.refresh(&setup.model, &mesh, &state, &no_extra)?;
             }
             // Discretisation check on the deformed rod.
             let d = &self.discretisation;
@@ -489,10 +490,11 @@ impl NonlinearRod {
             }
             let mut warnings = Vec::new();
             let mut end_count = conv.lin.shooting_count()?.0;
-            if end_count != start_count && setup.loads.nonlocal.is_none() {
-                // The chord Jacobian is from an earlier iterate: count at the solution itself.
-                let extra = Extra { k_nonlocal: None, loads: &[], jacobian_at_zero_load: false };
-                end_count = Linearisation::new(&setup.model, &mesh, &state, &extra)?.shooting_count()?.0;
+            // The chord Jacobian is from an iterate of the last step, or from the previous point
+            // when that step made none: count at the solution itself in that case, and whenever
+            // the count changed.
+            if local && (conv.factorisations == 0 || end_count != start_count) {
+                end_count = Linearisation::new(&setup.model, &mesh, &state, &no_extra)?.shooting_count()?.0;
             }
             if end_count != start_count {
                 warnings.push(NonlinearWarning::PassedCriticalPoint { start_count, end_count });
