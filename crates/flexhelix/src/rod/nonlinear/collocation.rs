@@ -568,7 +568,7 @@ fn refresh_panel(
     let (g, hres, residual) = panel_residuals(mesh, state, k, &fs);
     let mut z: Vec<f64> = g.iter().map(|v| -v).collect();
     pl.lu.reduce(&mut z, 1);
-    let sum = pl.lu.weighted_sum(&mesh.d, &z, 1);
+    let sum = pl.lu.weighted_sum(&z, 1);
     for (row, zr) in z.iter().enumerate() {
         pl.x[row * 15 + 13] = *zr;
     }
@@ -607,7 +607,7 @@ fn panel(
         StageLu::factor(&js, &tab.a, h, &mesh.d).ok_or(NonlinearError::SingularJacobian { lambda })?;
     // x holds the reduced stage solutions M^-1 [E | -G | h (A x I) f_lambda] (`StageLu::reduce`).
     lu.reduce(&mut x, 15);
-    let sum = lu.weighted_sum(&mesh.d, &x, 15);
+    let sum = lu.weighted_sum(&x, 15);
     // Phi = I + Sum d_i (Z_i - I), c = -H + Sum d_i (zG_i + G_i), c_lambda = Sum d_i zl_i.
     let dsum: f64 = mesh.d.iter().sum();
     let mut phi = [[0.0; NY]; NY];

@@ -41,7 +41,8 @@ pub(crate) struct StageLu {
     on_r: bool,
     /// W, (9 s) x (4 s) row-major: rows 9 i + (r 0..3, F 3..6, M 6..9) of stage i.
     w: Vec<f64>,
-    /// Sum_i d_i W_i (9 x 4 s) for the panel-end weights d.
+    /// The panel-end weights d and Sum_i d_i W_i (9 x 4 s).
+    d: Vec<f64>,
     dw: Vec<f64>,
     /// LU of S (4 s x 4 s) and its pivots.
     lu: Vec<f64>,
@@ -139,7 +140,7 @@ impl StageLu {
                 *o += di * v;
             }
         }
-        Some((StageLu { s, ha, jfr, jmr, jmf, jqm, on_r, w, dw, lu, piv }, sign))
+        Some((StageLu { s, ha, jfr, jmr, jmf, jqm, on_r, w, d: d.to_vec(), dw, lu, piv }, sign))
     }
 
     /// Solves M X = B in place; B has 13 s rows in the state layout (row 13 i + component of
@@ -218,14 +219,21 @@ impl StageLu {
         }
         add(b, &t, 4, Q);
         // S x_q = b_q.
-        let mut xq = vec![0.0; nq * m];
-        for k in 0..s {
-            xq[4 * k * m..(4 * k + 4) * m].copy_from_slice(&b[row(k, Q)..row(k, Q) + 4 * m]);
-        }
+        let mut xq = self.gather_q(b, m);
         dense_solve(&self.lu, nq, &self.piv, &mut xq, m);
         for k in 0..s {
             b[row(k, Q)..row(k, Q) + 4 * m].copy_from_slice(&xq[4 * k * m..(4 * k + 4) * m]);
         }
+    }
+
+    /// The q rows of the 13 s x m `b`, stage after stage (4 s x m).
+    #[inline(always)]
+    fn gather_q(&self, b: &[f64], m: usize) -> Vec<f64> {
+        let mut xq = vec![0.0; 4 * self.s * m];
+        for (k, dst) in xq.chunks_exact_mut(4 * m).enumerate() {
+            dst.copy_from_slice(&b[(NY * k + Q) * m..(NY * k + Q + 4) * m]);
+        }
+        xq
     }
 
     /// x_rFM = y + W x_q: the solution from the reduced one.
@@ -238,10 +246,7 @@ impl StageLu {
         let s = self.s;
         let nq = 4 * s;
         let row = |i: usize, c: usize| (NY * i + c) * m;
-        let mut xq = vec![0.0; nq * m];
-        for k in 0..s {
-            xq[4 * k * m..(4 * k + 4) * m].copy_from_slice(&b[row(k, Q)..row(k, Q) + 4 * m]);
-        }
+        let xq = self.gather_q(b, m);
         for i in 0..s {
             for (g, x0) in [(0, R), (3, F), (6, MM)] {
                 for r in 0..3 {
@@ -260,15 +265,15 @@ impl StageLu {
     /// Sum_i d_i X_i (13 x m, row-major) from the reduced solution of [`StageLu::reduce`], d the
     /// weights given to [`StageLu::factor`]: Sum_i d_i y_i + (Sum_i d_i W_i) x_q in the r, F, M
     /// rows.
-    pub fn weighted_sum(&self, d: &[f64], b: &[f64], m: usize) -> Vec<f64> {
-        with_columns!(m => self.weighted_sum_in(d, b, m))
+    pub fn weighted_sum(&self, b: &[f64], m: usize) -> Vec<f64> {
+        with_columns!(m => self.weighted_sum_in(b, m))
     }
 
     #[inline(always)]
-    fn weighted_sum_in(&self, d: &[f64], b: &[f64], m: usize) -> Vec<f64> {
+    fn weighted_sum_in(&self, b: &[f64], m: usize) -> Vec<f64> {
         let nq = 4 * self.s;
         let mut out = vec![0.0; NY * m];
-        for (i, di) in d.iter().enumerate() {
+        for (i, di) in self.d.iter().enumerate() {
             for (o, v) in out.iter_mut().zip(&b[NY * i * m..NY * (i + 1) * m]) {
                 *o += di * v;
             }
@@ -378,7 +383,7 @@ mod tests {
                 // The weighted sum of the stage blocks from the reduced solution.
                 let mut red = b.clone();
                 f.reduce(&mut red, m);
-                let sum = f.weighted_sum(&d, &red, m);
+                let sum = f.weighted_sum(&red, m);
                 for r in 0..NY * m {
                     let want: f64 = (0..stages).map(|i| d[i] * x[NY * i * m + r]).sum();
                     assert!((sum[r] - want).abs() < 1e-11 * scale, "weighted {r}: {} vs {want}", sum[r]);
